@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.18)
+# Hard-coded name: ${SKBUILD_PROJECT_NAME} is empty in a plain CMake run.
+project(railvib VERSION 0.1.0 LANGUAGES CXX)
+
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+
+# The engine: header-only C++17 on Eigen. Both the Python extension and the C++ test
+# executable link this one target; another CMake project can do the same through
+# add_subdirectory() and railvib::railvib.
+add_library(railvib INTERFACE)
+add_library(railvib::railvib ALIAS railvib)
+target_include_directories(railvib INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(railvib INTERFACE Eigen3::Eigen)
+target_compile_features(railvib INTERFACE cxx_std_17)
+
+# -march=native is opt-in only: a binary built with it dies on an older CPU.
+option(RAILVIB_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+if(RAILVIB_NATIVE)
+  target_compile_options(railvib INTERFACE -march=native)
+endif()
+
+if(SKBUILD)
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB RAILVIB_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
+  pybind11_add_module(_core ${RAILVIB_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE railvib)
+  install(TARGETS _core DESTINATION railvib)
+endif()
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests/cpp)
+endif()

@@ -1,0 +1,76 @@
+// Bindings of the layered-ground engine: thin, keyword arguments, GIL released.
+#include <optional>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "railvib/ground/layered_ground.hpp"
+
+namespace py = pybind11;
+using railvib::Complex;
+using railvib::Real;
+using namespace railvib::ground;
+
+namespace {
+
+using RealArray = py::array_t<Real, py::array::c_style | py::array::forcecast>;
+
+Material material_from(const py::dict& d) {
+  return Material{d["young_modulus"].cast<Real>(), d["poisson_ratio"].cast<Real>(), d["density"].cast<Real>(),
+                  d["loss_factor"].cast<Real>()};
+}
+
+LayeredGround make_ground(const std::vector<py::dict>& layers, const std::optional<py::dict>& halfspace) {
+  std::vector<Layer> stack;
+  for (const auto& d : layers) stack.push_back(Layer{material_from(d), d["thickness"].cast<Real>()});
+  std::optional<Material> below;
+  if (halfspace) below = material_from(*halfspace);
+  return LayeredGround(std::move(stack), below);
+}
+
+// Elementwise over two equally long 1D arrays (Python broadcasts beforehand).
+template <class F>
+py::array_t<Complex> elementwise(const RealArray& kappa, const RealArray& omega, F f) {
+  if (kappa.ndim() != 1 || omega.ndim() != 1 || kappa.shape(0) != omega.shape(0))
+    throw std::invalid_argument("kappa and omega must be 1D arrays of equal length");
+  const auto n = kappa.shape(0);
+  py::array_t<Complex> out(n);
+  const Real* k = kappa.data();
+  const Real* w = omega.data();
+  Complex* o = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) o[i] = f(k[i], w[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+void register_ground(py::module_& m) {
+  py::class_<LayeredGround>(m, "LayeredGround")
+      .def(py::init(&make_ground), py::arg("layers"), py::arg("halfspace"),
+           "layers: list of dicts (thickness, young_modulus, poisson_ratio, density, loss_factor);"
+           " halfspace: dict without thickness, or None for a rigid base")
+      .def(
+          "surface_compliance",
+          [](const LayeredGround& g, const RealArray& kappa, const RealArray& omega) {
+            return elementwise(kappa, omega, [&](Real k, Real w) { return g.surface_compliance(k, w); });
+          },
+          py::arg("kappa"), py::arg("omega"),
+          "G(kappa [rad/m], omega [rad/s]) [m^3/N], elementwise; +inf at kappa = omega = 0 over a half-space")
+      .def(
+          "surface_stiffness",
+          [](const LayeredGround& g, Real kappa, Real omega) {
+            const auto K = g.surface_stiffness(kappa, omega);
+            py::array_t<Complex> out({2, 2});
+            auto r = out.mutable_unchecked<2>();
+            for (int i = 0; i < 2; ++i)
+              for (int j = 0; j < 2; ++j) r(i, j) = K(i, j);
+            return out;
+          },
+          py::arg("kappa"), py::arg("omega"),
+          "2x2 surface dynamic stiffness, dofs (u_x / i, u_z) [N/m^3]");
+}

@@ -1,0 +1,11 @@
+// railvib._core: the private compiled engine. One register_<area>() per binding file.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void register_ground(py::module_& m);
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "railvib's compiled engine (private: use the railvib package)";
+  register_ground(m);
+}

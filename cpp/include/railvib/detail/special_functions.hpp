@@ -1,0 +1,72 @@
+#pragma once
+/// @file special_functions.hpp
+/// @brief Cancellation-free elementary functions of complex arguments used by the
+/// stiffness-matrix method: sinh(z)/z and divided differences of exponentials, cosh and
+/// sinh(a s)/a between two vertical wavenumbers that may nearly coincide.
+
+#include <cmath>
+#include <complex>
+
+#include "railvib/types.hpp"
+
+namespace railvib::detail {
+
+/// @brief sinh(z)/z, exact to rounding for all z (Taylor series near 0).
+inline Complex sinhc(Complex z) {
+  if (std::abs(z) < 0.25) {
+    // Terms up to z^10/11!: the next term is below (0.25^12)/13! ~ 1e-17 of the first.
+    const Complex z2 = z * z;
+    return 1.0 + z2 / 6.0 * (1.0 + z2 / 20.0 * (1.0 + z2 / 42.0 * (1.0 + z2 / 72.0 * (1.0 + z2 / 110.0))));
+  }
+  return std::sinh(z) / z;
+}
+
+/// @brief (exp(-a z) - exp(-b z)) / (a - b) for Re a, Re b >= 0 and z >= 0.
+///
+/// When |a - b| z is small the difference cancels; there
+/// exp(-a z) - exp(-b z) = -2 exp(-(a+b) z/2) sinh((a-b) z/2), so the quotient is
+/// -z exp(-(a+b) z/2) sinhc((a-b) z/2), free of cancellation and of overflow.
+inline Complex exp_divided_difference(Complex a, Complex b, Real z) {
+  const Complex half_gap = 0.5 * (a - b) * z;
+  if (std::abs(half_gap) < 0.5) return -z * std::exp(-0.5 * (a + b) * z) * sinhc(half_gap);
+  return (std::exp(-a * z) - std::exp(-b * z)) / (a - b);
+}
+
+/// @brief (cosh(a s) - cosh(b s)) / (a^2 - b^2), an entire function of a^2 and b^2.
+///
+/// cosh A - cosh B = 2 sinh((A+B)/2) sinh((A-B)/2) gives
+/// (s^2/2) sinhc((a+b) s/2) sinhc((a-b) s/2): no cancellation for any a, b.
+inline Complex cosh_divided_difference(Complex a, Complex b, Real s) {
+  return 0.5 * s * s * sinhc(0.5 * (a + b) * s) * sinhc(0.5 * (a - b) * s);
+}
+
+/// @brief (sinh(a s)/a - sinh(b s)/b) / (a^2 - b^2), an entire function of a^2 and b^2.
+///
+/// With x = a^2, sinh(a s)/a = sum_n x^n s^(2n+1)/(2n+1)!, whose divided difference is
+/// sum_{n>=1} s^(2n+1)/(2n+1)! h_{n-1}(x1, x2), h_m the complete homogeneous polynomial
+/// (h_m = x1 h_{m-1} + x2^m). That series is used while |a s| and |b s| are at most 3
+/// (terms fall like 9^n/(2n+1)!). Beyond, the two arguments of the callers are at least
+/// 15 % apart (a propagating and an evanescent wave, or two propagating waves of different
+/// speed) and the direct quotient loses at most a few bits.
+inline Complex sinh_over_divided_difference(Complex a, Complex b, Real s) {
+  const Real reach = std::max(std::abs(a), std::abs(b)) * std::abs(s);
+  if (reach <= 3.0) {
+    const Complex x1 = a * a, x2 = b * b;
+    const Real s2 = s * s;
+    Complex h = 1.0, x2_power = 1.0;
+    Real coefficient = s * s2 / 6.0;  // s^3/3!
+    Complex sum = coefficient * h;
+    for (int n = 2; n < 40; ++n) {
+      x2_power *= x2;
+      h = x1 * h + x2_power;
+      coefficient *= s2 / (Real(2 * n) * Real(2 * n + 1));
+      const Complex term = coefficient * h;
+      sum += term;
+      if (std::abs(term) < 1e-17 * std::abs(sum)) break;
+    }
+    return sum;
+  }
+  return (s * sinhc(a * s) - s * sinhc(b * s)) / ((a - b) * (a + b));
+}
+
+}  // namespace railvib::detail

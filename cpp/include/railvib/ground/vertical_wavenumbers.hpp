@@ -1,0 +1,45 @@
+#pragma once
+/// @file vertical_wavenumbers.hpp
+/// @brief The wavenumbers of P and SV waves in one material at (kappa, omega).
+
+#include <cmath>
+
+#include "railvib/conventions.hpp"
+#include "railvib/ground/soil_layer.hpp"
+#include "railvib/types.hpp"
+
+namespace railvib::ground {
+
+/// @brief sqrt(kappa^2 - k^2) on the decaying branch (Re >= 0), written as
+/// sqrt((kappa - k)(kappa + k)) so that it keeps its relative accuracy near kappa = k.
+/// On the imaginary axis (an undamped propagating wave) the sign of the imaginary part is
+/// sgn(omega): the limit of a vanishing positive damping, i.e. an outgoing wave.
+inline Complex decaying_root(Real kappa, Complex k, Real omega) {
+  Complex root = std::sqrt((kappa - k) * (kappa + k));
+  if (root.real() < 0.0) root = -root;
+  if (root.real() == 0.0) root = Complex(0.0, std::abs(root.imag()) * (omega < 0.0 ? -1.0 : 1.0));
+  return root;
+}
+
+/// @brief Everything the P-SV stiffness matrices need of one material at (kappa, omega).
+struct WaveNumbers {
+  Real kappa = 0.0;  ///< horizontal wavenumber [rad/m]
+  Complex mu;        ///< complex shear modulus [Pa]
+  Complex q;         ///< mu / (lambda + 2 mu) = (k_P / k_S)^2 [-]
+  Complex ks2;       ///< k_S^2 = rho omega^2 / mu [rad^2/m^2]
+  Complex alpha;     ///< P vertical wavenumber sqrt(kappa^2 - k_P^2) [rad/m]
+  Complex nu;        ///< S vertical wavenumber sqrt(kappa^2 - k_S^2) [rad/m]
+  Complex zeta;      ///< 2 kappa^2 - k_S^2 [rad^2/m^2]
+
+  WaveNumbers(const Material& material, Real kappa_, Real omega) : kappa(kappa_) {
+    mu = material.complex_shear_modulus(omega);
+    q = material.shear_to_p_modulus_ratio();
+    ks2 = material.density * omega * omega / mu;
+    const Complex ks = std::sqrt(ks2), kp = std::sqrt(q) * ks;
+    alpha = decaying_root(kappa, kp, omega);
+    nu = decaying_root(kappa, ks, omega);
+    zeta = 2.0 * kappa * kappa - ks2;
+  }
+};
+
+}  // namespace railvib::ground

@@ -1,0 +1,22 @@
+"""Presets as data with units and a citation (see each function's docstring)."""
+
+from __future__ import annotations
+
+from .grounds import GROUNDS
+
+
+def _lookup(kind: str, table: dict, name: str):
+    try:
+        return table[name]()
+    except KeyError:
+        raise ValueError(f"unknown {kind} preset {name!r}; known: {', '.join(sorted(table))}") from None
+
+
+def ground(name: str):
+    """A ground preset by name: ``sheng2004`` (paper Table 2), ``sheng2004_halfspace``."""
+    return _lookup("ground", GROUNDS, name)
+
+
+def names() -> dict:
+    """The preset names of every kind."""
+    return {"grounds": sorted(GROUNDS)}

@@ -1,0 +1,99 @@
+"""Independent reference solutions for the tests, in arbitrary precision (mpmath).
+
+These use the textbook formulations that railvib's engine deliberately avoids (they lose
+precision in double arithmetic), evaluated with 60 significant digits so that their own
+cancellation is harmless:
+
+- :func:`lamb_compliance`: the closed form of the vertical surface compliance of a
+  homogeneous half-space, G = k_S^2 alpha / (mu (4 kappa^2 alpha nu - (2 kappa^2 - k_S^2)^2)).
+- :func:`layered_compliance`: Haskell-style potentials (down- and up-going P and S waves
+  in each layer), the 4x4 layer stiffness K = T D^{-1} and the same condensation to the
+  surface, all in mpmath.
+"""
+
+from __future__ import annotations
+
+import mpmath as mp
+
+DIGITS = 60
+
+
+def _material(young, poisson, density, loss, omega):
+    sgn = 1 if omega > 0 else (-1 if omega < 0 else 0)
+    mu = mp.mpf(young) / (2 * (1 + mp.mpf(poisson))) * (1 + 1j * mp.mpf(loss) * sgn)
+    q = (1 - 2 * mp.mpf(poisson)) / (2 * (1 - mp.mpf(poisson)))
+    ks2 = mp.mpf(density) * mp.mpf(omega) ** 2 / mu
+    return mu, q, ks2
+
+
+def _root(z, omega):
+    r = mp.sqrt(z)
+    if mp.re(r) < 0:
+        r = -r
+    if mp.re(r) == 0:
+        r = mp.mpc(0, abs(mp.im(r)) * (-1 if omega < 0 else 1))
+    return r
+
+
+def lamb_compliance(kappa, omega, young, poisson, density, loss) -> complex:
+    """G(kappa [rad/m], omega [rad/s]) of a homogeneous half-space [m^3/N]."""
+    with mp.workdps(DIGITS):
+        kappa, omega = mp.mpf(kappa), mp.mpf(omega)
+        mu, q, ks2 = _material(young, poisson, density, loss, omega)
+        if omega == 0:
+            return complex((1 - mp.mpf(poisson)) / (mp.re(mu) * kappa))
+        alpha = _root(kappa ** 2 - q * ks2, omega)
+        nu = _root(kappa ** 2 - ks2, omega)
+        rayleigh = 4 * kappa ** 2 * alpha * nu - (2 * kappa ** 2 - ks2) ** 2
+        return complex(ks2 * alpha / (mu * rayleigh))
+
+
+def _waves(kappa, alpha, nu, mu, zeta):
+    """State (U, W, T_x, T_z) of down-going P, S and up-going P, S at their own origin."""
+    return (
+        [kappa, -alpha, -2 * mu * kappa * alpha, mu * zeta],
+        [nu, -kappa, -mu * zeta, 2 * mu * kappa * nu],
+        [kappa, alpha, 2 * mu * kappa * alpha, mu * zeta],
+        [nu, kappa, mu * zeta, 2 * mu * kappa * nu],
+    )
+
+
+def _layer_stiffness(h, kappa, omega, material):
+    mu, q, ks2 = _material(*material, omega)
+    alpha, nu = _root(kappa ** 2 - q * ks2, omega), _root(kappa ** 2 - ks2, omega)
+    zeta = 2 * kappa ** 2 - ks2
+    pd, sd, pu, su = _waves(kappa, alpha, nu, mu, zeta)
+    ea, eb = mp.exp(-alpha * h), mp.exp(-nu * h)
+    # columns: (value at top, value at bottom)
+    columns = [([*pd], [v * ea for v in pd]), ([*sd], [v * eb for v in sd]),
+               ([v * ea for v in pu], [*pu]), ([v * eb for v in su], [*su])]
+    D = mp.matrix(4, 4)
+    T = mp.matrix(4, 4)
+    for j, (top, bottom) in enumerate(columns):
+        D[0, j], D[1, j], D[2, j], D[3, j] = top[0], top[1], bottom[0], bottom[1]
+        T[0, j], T[1, j], T[2, j], T[3, j] = -top[2], -top[3], bottom[2], bottom[3]
+    return T * mp.inverse(D)
+
+
+def _halfspace_stiffness(kappa, omega, material):
+    mu, q, ks2 = _material(*material, omega)
+    alpha, nu = _root(kappa ** 2 - q * ks2, omega), _root(kappa ** 2 - ks2, omega)
+    zeta = 2 * kappa ** 2 - ks2
+    pd, sd, _, _ = _waves(kappa, alpha, nu, mu, zeta)
+    D = mp.matrix([[pd[0], sd[0]], [pd[1], sd[1]]])
+    T = mp.matrix([[pd[2], sd[2]], [pd[3], sd[3]]])
+    return -T * mp.inverse(D)
+
+
+def layered_compliance(kappa, omega, layers, halfspace) -> complex:
+    """G of layers [(thickness, E, nu, rho, eta), ...] over halfspace (E, nu, rho, eta) or
+    a rigid base (None). Not for omega = 0 (the textbook basis is singular there)."""
+    with mp.workdps(DIGITS):
+        kappa, omega = mp.mpf(kappa), mp.mpf(omega)
+        below = None if halfspace is None else _halfspace_stiffness(kappa, omega, halfspace)
+        for h, *material in reversed(layers):
+            K = _layer_stiffness(mp.mpf(h), kappa, omega, material)
+            K11, K12 = K[0:2, 0:2], K[0:2, 2:4]
+            K21, K22 = K[2:4, 0:2], K[2:4, 2:4]
+            below = K11 if below is None else K11 - K12 * mp.inverse(K22 + below) * K21
+        return complex(mp.inverse(below)[1, 1])

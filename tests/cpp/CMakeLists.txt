@@ -1,0 +1,5 @@
+file(GLOB RAILVIB_CPP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(railvib_cpp_tests ${RAILVIB_CPP_TEST_SOURCES})
+target_link_libraries(railvib_cpp_tests PRIVATE railvib::railvib)
+target_compile_options(railvib_cpp_tests PRIVATE -Wall -Wextra)
+add_test(NAME railvib_cpp_tests COMMAND railvib_cpp_tests)
