@@ -14,6 +14,11 @@ target_include_directories(railvib INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(railvib INTERFACE Eigen3::Eigen)
 target_compile_features(railvib INTERFACE cxx_std_17)
+# Plain complex multiplication and division: without this flag g++ calls __muldc3/__divdc3
+# (C99 Annex G inf/NaN recovery) for every complex product, 2-3x slower in the ground
+# kernels. The engine's magnitudes (moduli ~1e9 Pa, wavenumbers <= 1e5 rad/m) stay far
+# from the overflow that the careful versions guard against.
+target_compile_options(railvib INTERFACE -fcx-limited-range)
 
 # -march=native is opt-in only: a binary built with it dies on an older CPU.
 option(RAILVIB_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)

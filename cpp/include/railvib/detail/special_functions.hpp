@@ -13,8 +13,8 @@ namespace railvib::detail {
 
 /// @brief sinh(z)/z, exact to rounding for all z (Taylor series near 0).
 inline Complex sinhc(Complex z) {
-  if (std::abs(z) < 0.25) {
-    // Terms up to z^10/11!: the next term is below (0.25^12)/13! ~ 1e-17 of the first.
+  if (std::abs(z.real()) + std::abs(z.imag()) < 0.25) {
+    // |z| <= |Re z| + |Im z| < 0.25; terms up to z^10/11!: the next is below 0.25^12/13! ~ 1e-17.
     const Complex z2 = z * z;
     return 1.0 + z2 / 6.0 * (1.0 + z2 / 20.0 * (1.0 + z2 / 42.0 * (1.0 + z2 / 72.0 * (1.0 + z2 / 110.0))));
   }
@@ -28,7 +28,7 @@ inline Complex sinhc(Complex z) {
 /// -z exp(-(a+b) z/2) sinhc((a-b) z/2), free of cancellation and of overflow.
 inline Complex exp_divided_difference(Complex a, Complex b, Real z) {
   const Complex half_gap = 0.5 * (a - b) * z;
-  if (std::abs(half_gap) < 0.5) return -z * std::exp(-0.5 * (a + b) * z) * sinhc(half_gap);
+  if (std::abs(half_gap.real()) + std::abs(half_gap.imag()) < 0.5) return -z * std::exp(-0.5 * (a + b) * z) * sinhc(half_gap);
   return (std::exp(-a * z) - std::exp(-b * z)) / (a - b);
 }
 
@@ -62,7 +62,8 @@ inline Complex sinh_over_divided_difference(Complex a, Complex b, Real s) {
       coefficient *= s2 / (Real(2 * n) * Real(2 * n + 1));
       const Complex term = coefficient * h;
       sum += term;
-      if (std::abs(term) < 1e-17 * std::abs(sum)) break;
+      // |Re| + |Im| is within sqrt(2) of the modulus: a cheap, safe stopping test.
+      if (std::abs(term.real()) + std::abs(term.imag()) < 1e-17 * (std::abs(sum.real()) + std::abs(sum.imag()))) break;
     }
     return sum;
   }

@@ -12,7 +12,7 @@
 /// textbook P, S pair is degenerate. K = -T D^{-1} with D the displacements and T the
 /// tractions of the two solutions.
 
-#include <Eigen/LU>
+#include "railvib/detail/small_linear_solve.hpp"
 
 #include "railvib/ground/soil_layer.hpp"
 #include "railvib/ground/vertical_wavenumbers.hpp"
@@ -32,7 +32,7 @@ inline Matrix2c halfspace_stiffness(const Material& material, Real kappa, Real o
   displacement << k, 1.0 / (k + b), -a, q / (k + a);
   traction << -2.0 * mu * k * a, mu * (2.0 * k * q / (k + a) - 1.0), mu * w.zeta, mu * w.ks2 / ((k + b) * (k + b));
   // K D = -T  <=>  D^T K^T = -T^T
-  return -displacement.transpose().partialPivLu().solve(traction.transpose()).transpose();
+  return -railvib::detail::solve(displacement.transpose(), traction.transpose()).transpose();
 }
 
 }  // namespace railvib::ground

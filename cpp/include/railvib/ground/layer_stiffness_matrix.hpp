@@ -29,8 +29,7 @@
 
 #include <array>
 
-#include <Eigen/LU>
-
+#include "railvib/detail/small_linear_solve.hpp"
 #include "railvib/detail/special_functions.hpp"
 #include "railvib/ground/soil_layer.hpp"
 #include "railvib/ground/vertical_wavenumbers.hpp"
@@ -54,14 +53,20 @@ struct CentredValues {
   Complex Ca, Na, Cb, Nb, dC, dN;  // at s = +h/2
   CentredValues(Complex a, Complex b, Real h, bool need_differences) {
     const Real s = 0.5 * h;
-    Ca = std::cosh(a * s);
-    Na = s * railvib::detail::sinhc(a * s);
-    Cb = std::cosh(b * s);
-    Nb = s * railvib::detail::sinhc(b * s);
+    hyperbolic(a * s, s, Ca, Na);
+    hyperbolic(b * s, s, Cb, Nb);
     if (need_differences) {
       dC = railvib::detail::cosh_divided_difference(a, b, s);
       dN = railvib::detail::sinh_over_divided_difference(a, b, s);
     }
+  }
+  /// cosh(x) and s sinh(x)/x from one complex exponential (|Re x| <= 1 here, so
+  /// exp(-x) = 1/exp(x) is safe); sinh(x)/x by its series where the difference cancels.
+  static void hyperbolic(Complex x, Real s, Complex& cosh_x, Complex& sinh_x_over) {
+    const Complex e = std::exp(x), inverse = 1.0 / e;
+    cosh_x = 0.5 * (e + inverse);
+    sinh_x_over = std::abs(x.real()) + std::abs(x.imag()) < 0.25 ? s * railvib::detail::sinhc(x)
+                                                                 : s * (0.5 * (e - inverse) / x);
   }
 };
 
@@ -73,26 +78,12 @@ Solution centred(const CentredValues& v, Column column) {
 
 }  // namespace detail
 
-/// @brief Dynamic stiffness of a layer for P-SV motion.
-///
-/// [F_top; F_bottom] = K [u_top; u_bottom] with the degrees of freedom ordered
-/// (U_top, W_top, U_bottom, W_bottom), U = u_x / i, F_x = f_x / i; F are the external
-/// forces per unit area applied to the layer's faces, positive along +x and +z (down).
-/// At kappa = omega = 0 the P-SV motion is the static one-dimensional column.
-/// @param kappa horizontal wavenumber [rad/m], >= 0
+/// @brief Four independent P-SV solutions in the layer (the basis described in the file
+/// comment): their states (U, W, T_x, T_z) at the top and bottom faces.
+/// @param kappa horizontal wavenumber [rad/m] >= 0, not with omega = 0 at kappa = 0
 /// @param omega angular frequency [rad/s]
-inline Matrix4c layer_stiffness(const Layer& layer, Real kappa, Real omega) {
+inline std::array<detail::Solution, 4> layer_solutions(const Layer& layer, Real kappa, Real omega) {
   const Real h = layer.thickness;
-  if (kappa == 0.0 && omega == 0.0) {
-    const Real mu = layer.material.shear_modulus();
-    const Real shear = mu / h, axial = mu / (layer.material.shear_to_p_modulus_ratio() * h);
-    Matrix4c K = Matrix4c::Zero();
-    K(0, 0) = K(2, 2) = shear;
-    K(0, 2) = K(2, 0) = -shear;
-    K(1, 1) = K(3, 3) = axial;
-    K(1, 3) = K(3, 1) = -axial;
-    return K;
-  }
   const WaveNumbers w(layer.material, kappa, omega);
   const Complex a = w.alpha, b = w.nu, mu = w.mu, q = w.q, zeta = w.zeta;
   const Real k = kappa;
@@ -172,6 +163,30 @@ inline Matrix4c layer_stiffness(const Layer& layer, Real kappa, Real omega) {
     }
   }
 
+  return basis;
+}
+
+/// @brief Dynamic stiffness of a layer for P-SV motion.
+///
+/// [F_top; F_bottom] = K [u_top; u_bottom] with the degrees of freedom ordered
+/// (U_top, W_top, U_bottom, W_bottom), U = u_x / i, F_x = f_x / i; F are the external
+/// forces per unit area applied to the layer's faces, positive along +x and +z (down).
+/// At kappa = omega = 0 the P-SV motion is the static one-dimensional column.
+/// @param kappa horizontal wavenumber [rad/m], >= 0
+/// @param omega angular frequency [rad/s]
+inline Matrix4c layer_stiffness(const Layer& layer, Real kappa, Real omega) {
+  const Real h = layer.thickness;
+  if (kappa == 0.0 && omega == 0.0) {
+    const Real mu = layer.material.shear_modulus();
+    const Real shear = mu / h, axial = mu / (layer.material.shear_to_p_modulus_ratio() * h);
+    Matrix4c K = Matrix4c::Zero();
+    K(0, 0) = K(2, 2) = shear;
+    K(0, 2) = K(2, 0) = -shear;
+    K(1, 1) = K(3, 3) = axial;
+    K(1, 3) = K(3, 1) = -axial;
+    return K;
+  }
+  const auto basis = layer_solutions(layer, kappa, omega);
   // Displacements at the faces, and the external forces that hold them: -T at the top
   // (outward normal -z), +T at the bottom.
   Matrix4c displacement, force;
@@ -181,7 +196,7 @@ inline Matrix4c layer_stiffness(const Layer& layer, Real kappa, Real omega) {
     force.col(j) << -s.top(2), -s.top(3), s.bottom(2), s.bottom(3);
   }
   // K = force * displacement^{-1}, i.e. displacement^T K^T = force^T.
-  return displacement.transpose().partialPivLu().solve(force.transpose()).transpose();
+  return railvib::detail::solve<4, 4>(displacement.transpose(), force.transpose()).transpose();
 }
 
 }  // namespace railvib::ground

@@ -8,10 +8,9 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/LU>
 
 #include "railvib/ground/halfspace_stiffness_matrix.hpp"
-#include "railvib/ground/layer_stiffness_matrix.hpp"
+#include "railvib/ground/layered_ground_stiffness.hpp"
 #include "railvib/ground/soil_layer.hpp"
 #include "railvib/types.hpp"
 
@@ -37,22 +36,20 @@ class LayeredGround {
   bool is_singular(Real kappa, Real omega) const { return halfspace_ && kappa == 0.0 && omega == 0.0; }
 
   /// @brief 2x2 surface dynamic stiffness, dofs (U, W) with U = u_x / i (see
-  /// layer_stiffness()), by condensing the layers from the bottom up:
-  /// K_top <- K11 - K12 (K22 + K_below)^{-1} K21.
+  /// layer_stiffness()), by condensing the layers from the bottom up
+  /// (stiffness_through_layer()).
   /// @param kappa horizontal wavenumber [rad/m] >= 0; @param omega [rad/s]
   Matrix2c surface_stiffness(Real kappa, Real omega) const {
-    bool rigid_below = !halfspace_;
-    Matrix2c below = Matrix2c::Zero();
-    if (halfspace_) below = is_singular(kappa, omega) ? Matrix2c::Zero() : halfspace_stiffness(*halfspace_, kappa, omega);
+    if (kappa == 0.0 && omega == 0.0) return static_uniform_stiffness();
+    Matrix2c below;
+    const Matrix2c* support = nullptr;  // null: rigid base
+    if (halfspace_) {
+      below = halfspace_stiffness(*halfspace_, kappa, omega);
+      support = &below;
+    }
     for (auto layer = layers_.rbegin(); layer != layers_.rend(); ++layer) {
-      const Matrix4c K = layer_stiffness(*layer, kappa, omega);
-      if (rigid_below) {
-        below = K.topLeftCorner<2, 2>();
-        rigid_below = false;
-      } else {
-        const Matrix2c bottom = K.bottomRightCorner<2, 2>() + below;
-        below = K.topLeftCorner<2, 2>() - K.topRightCorner<2, 2>() * bottom.partialPivLu().solve(K.bottomLeftCorner<2, 2>());
-      }
+      below = stiffness_through_layer(*layer, kappa, omega, support);
+      support = &below;
     }
     return below;
   }
@@ -68,6 +65,22 @@ class LayeredGround {
   }
 
  private:
+  /// kappa = omega = 0: the static one-dimensional column (series springs); a half-space
+  /// adds an infinitely soft spring, i.e. zero stiffness.
+  Matrix2c static_uniform_stiffness() const {
+    if (halfspace_) return Matrix2c::Zero();
+    Real shear_flexibility = 0.0, axial_flexibility = 0.0;
+    for (const auto& layer : layers_) {
+      const Real mu = layer.material.shear_modulus();
+      shear_flexibility += layer.thickness / mu;
+      axial_flexibility += layer.thickness * layer.material.shear_to_p_modulus_ratio() / mu;
+    }
+    Matrix2c K = Matrix2c::Zero();
+    K(0, 0) = 1.0 / shear_flexibility;
+    K(1, 1) = 1.0 / axial_flexibility;
+    return K;
+  }
+
   std::vector<Layer> layers_;
   std::optional<Material> halfspace_;
 };

@@ -10,12 +10,25 @@
 
 namespace railvib::ground {
 
+/// @brief Principal complex square root without libm's csqrt/hypot (the hot loop's largest
+/// cost). With r = |z|, t = sqrt((r + |x|)/2) the root is (t, y/2t) for x >= 0 and
+/// (|y|/2t, +-t) for x < 0: no cancellation in either case. |z|^2 is formed directly: the
+/// engine's arguments (kappa^2, k^2 in rad^2/m^2) are far from overflow.
+inline Complex principal_sqrt(Complex z) {
+  const Real x = z.real(), y = z.imag();
+  const Real r = std::sqrt(x * x + y * y);
+  if (r == 0.0) return Complex(0.0, 0.0);
+  const Real t = std::sqrt(0.5 * (r + std::abs(x)));
+  if (x >= 0.0) return Complex(t, y / (2.0 * t));
+  return Complex(std::abs(y) / (2.0 * t), std::copysign(t, y));
+}
+
 /// @brief sqrt(kappa^2 - k^2) on the decaying branch (Re >= 0), written as
 /// sqrt((kappa - k)(kappa + k)) so that it keeps its relative accuracy near kappa = k.
 /// On the imaginary axis (an undamped propagating wave) the sign of the imaginary part is
 /// sgn(omega): the limit of a vanishing positive damping, i.e. an outgoing wave.
 inline Complex decaying_root(Real kappa, Complex k, Real omega) {
-  Complex root = std::sqrt((kappa - k) * (kappa + k));
+  Complex root = principal_sqrt((kappa - k) * (kappa + k));
   if (root.real() < 0.0) root = -root;
   if (root.real() == 0.0) root = Complex(0.0, std::abs(root.imag()) * (omega < 0.0 ? -1.0 : 1.0));
   return root;
@@ -35,7 +48,7 @@ struct WaveNumbers {
     mu = material.complex_shear_modulus(omega);
     q = material.shear_to_p_modulus_ratio();
     ks2 = material.density * omega * omega / mu;
-    const Complex ks = std::sqrt(ks2), kp = std::sqrt(q) * ks;
+    const Complex ks = principal_sqrt(ks2), kp = std::sqrt(q.real()) * ks;  // q is real here
     alpha = decaying_root(kappa, kp, omega);
     nu = decaying_root(kappa, ks, omega);
     zeta = 2.0 * kappa * kappa - ks2;

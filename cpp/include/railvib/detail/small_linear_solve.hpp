@@ -1,0 +1,67 @@
+#pragma once
+/// @file small_linear_solve.hpp
+/// @brief Gaussian elimination with partial pivoting for small fixed-size complex systems.
+///
+/// Eigen's PartialPivLU routes a 4x4 system with a 4x4 right-hand side through its general
+/// blocked kernels and selects pivots by |z| (a hypot per entry); in the stiffness-matrix
+/// hot loop that was most of the time. Here everything is fixed-size and the pivot is chosen
+/// by |Re z| + |Im z|, which is within a factor sqrt(2) of |z| and so keeps the growth bound
+/// of partial pivoting.
+
+#include <cmath>
+
+#include "railvib/types.hpp"
+
+namespace railvib::detail {
+
+/// @brief |Re z| + |Im z|: a cheap magnitude for pivoting and convergence tests.
+inline Real magnitude_l1(Complex z) { return std::abs(z.real()) + std::abs(z.imag()); }
+
+/// @brief Solves A X = B for X (A: N x N, B: N x M), both passed by value and overwritten.
+template <int N, int M>
+Eigen::Matrix<Complex, N, M> solve(Eigen::Matrix<Complex, N, N> A, Eigen::Matrix<Complex, N, M> B) {
+  for (int col = 0; col < N; ++col) {
+    int pivot = col;
+    Real largest = magnitude_l1(A(col, col));
+    for (int row = col + 1; row < N; ++row) {
+      const Real size = magnitude_l1(A(row, col));
+      if (size > largest) {
+        largest = size;
+        pivot = row;
+      }
+    }
+    if (pivot != col) {
+      A.row(col).swap(A.row(pivot));
+      B.row(col).swap(B.row(pivot));
+    }
+    const Complex inverse = 1.0 / A(col, col);
+    for (int row = col + 1; row < N; ++row) {
+      const Complex factor = A(row, col) * inverse;
+      for (int k = col + 1; k < N; ++k) A(row, k) -= factor * A(col, k);
+      for (int k = 0; k < M; ++k) B(row, k) -= factor * B(col, k);
+    }
+  }
+  for (int col = N - 1; col >= 0; --col) {
+    const Complex inverse = 1.0 / A(col, col);
+    for (int k = 0; k < M; ++k) {
+      Complex value = B(col, k);
+      for (int j = col + 1; j < N; ++j) value -= A(col, j) * B(j, k);
+      B(col, k) = value * inverse;
+    }
+  }
+  return B;
+}
+
+/// @brief 2x2 systems by the explicit inverse: for order 2 the error bound is that of
+/// partial pivoting (a small multiple of cond(A) eps), at a third of its cost.
+inline Eigen::Matrix<Complex, 2, 2> solve(const Eigen::Matrix<Complex, 2, 2>& A, const Eigen::Matrix<Complex, 2, 2>& B) {
+  const Complex inverse_det = 1.0 / (A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0));
+  Eigen::Matrix<Complex, 2, 2> X;
+  for (int k = 0; k < 2; ++k) {
+    X(0, k) = (A(1, 1) * B(0, k) - A(0, 1) * B(1, k)) * inverse_det;
+    X(1, k) = (A(0, 0) * B(1, k) - A(1, 0) * B(0, k)) * inverse_det;
+  }
+  return X;
+}
+
+}  // namespace railvib::detail
