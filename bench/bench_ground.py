@@ -55,7 +55,7 @@ def baseline_compliance(layers, halfspace, kappa, omega):
     return np.linalg.inv(below)[:, 1, 1]
 
 
-def best_of(fn, repeats=5):
+def best_of(fn, repeats=7):
     best = np.inf
     for _ in range(repeats):
         start = time.perf_counter()
@@ -64,10 +64,15 @@ def best_of(fn, repeats=5):
     return best
 
 
-def profile(name, ground, layers, halfspace, n=200_000):
+def profile(name, ground, layers, halfspace, n=200_000, table=False):
+    """Random (kappa, f) pairs, or (table=True) kappa-tables of 1000 points at n/1000 frequencies."""
     rng = np.random.default_rng(1)
     kappa = 10 ** rng.uniform(-2, 2, n)         # 0.01 .. 100 rad/m
-    frequency = rng.uniform(0.5, 200.0, n)      # Hz
+    if table:
+        frequency = np.repeat(rng.uniform(0.5, 200.0, n // 1000), 1000)
+        name += " [kappa-tables]"
+    else:
+        frequency = rng.uniform(0.5, 200.0, n)  # Hz
     omega = 2 * np.pi * frequency
     engine = ground._engine
     t_rv = best_of(lambda: engine.surface_compliance(kappa, omega))
@@ -82,7 +87,9 @@ def profile(name, ground, layers, halfspace, n=200_000):
 def main():
     print(__doc__.splitlines()[1])
     table2 = rv.presets.ground("sheng2004")
-    profile("Table 2 (1 layer + half)", table2, [(2.0, 30e6, 0.47, 1550.0, 0.1)], (360e6, 0.49, 2000.0, 0.1))
+    table2_layers, table2_half = [(2.0, 30e6, 0.47, 1550.0, 0.1)], (360e6, 0.49, 2000.0, 0.1)
+    profile("Table 2 (1 layer + half)", table2, table2_layers, table2_half)
+    profile("Table 2 (1 layer + half)", table2, table2_layers, table2_half, table=True)
     rng = np.random.default_rng(7)
     ten = [(float(h), float(E), float(nu), 1800.0, 0.05) for h, E, nu in
            zip(rng.uniform(0.5, 3, 10), np.linspace(40e6, 400e6, 10), rng.uniform(0.25, 0.45, 10))]

@@ -42,7 +42,7 @@ py::array_t<Complex> elementwise(const RealArray& kappa, const RealArray& omega,
   Complex* o = out.mutable_data();
   {
     py::gil_scoped_release release;
-    for (py::ssize_t i = 0; i < n; ++i) o[i] = f(k[i], w[i]);
+    f(k, w, n, o);
   }
   return out;
 }
@@ -57,7 +57,14 @@ void register_ground(py::module_& m) {
       .def(
           "surface_compliance",
           [](const LayeredGround& g, const RealArray& kappa, const RealArray& omega) {
-            return elementwise(kappa, omega, [&](Real k, Real w) { return g.surface_compliance(k, w); });
+            return elementwise(kappa, omega, [&](const Real* k, const Real* w, py::ssize_t n, Complex* o) {
+              // Runs of equal omega (a kappa-table at one frequency) share one AtFrequency.
+              py::ssize_t i = 0;
+              while (i < n) {
+                const LayeredGround::AtFrequency at = g.at_frequency(w[i]);
+                for (; i < n && w[i] == at.omega(); ++i) o[i] = at.surface_compliance(k[i]);
+              }
+            });
           },
           py::arg("kappa"), py::arg("omega"),
           "G(kappa [rad/m], omega [rad/s]) [m^3/N], elementwise; +inf at kappa = omega = 0 over a half-space")

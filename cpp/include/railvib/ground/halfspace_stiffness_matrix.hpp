@@ -24,8 +24,8 @@ namespace railvib::ground {
 /// @param kappa horizontal wavenumber [rad/m] >= 0; @param omega [rad/s]
 /// Not defined at kappa = omega = 0 (a half-space has no static stiffness to a uniform
 /// load); callers handle that point.
-inline Matrix2c halfspace_stiffness(const Material& material, Real kappa, Real omega) {
-  const WaveNumbers w(material, kappa, omega);
+inline Matrix2c halfspace_stiffness(const WaveNumbers& w) {
+  const Real kappa = w.kappa;
   const Complex a = w.alpha, b = w.nu, mu = w.mu, q = w.q;
   const Real k = kappa;
   Matrix2c displacement, traction;
@@ -33,6 +33,11 @@ inline Matrix2c halfspace_stiffness(const Material& material, Real kappa, Real o
   traction << -2.0 * mu * k * a, mu * (2.0 * k * q / (k + a) - 1.0), mu * w.zeta, mu * w.ks2 / ((k + b) * (k + b));
   // K D = -T  <=>  D^T K^T = -T^T
   return -railvib::detail::solve(displacement.transpose(), traction.transpose()).transpose();
+}
+
+/// @brief halfspace_stiffness() from the material and (kappa [rad/m], omega [rad/s]).
+inline Matrix2c halfspace_stiffness(const Material& material, Real kappa, Real omega) {
+  return halfspace_stiffness(WaveNumbers(material, kappa, omega));
 }
 
 }  // namespace railvib::ground

@@ -82,9 +82,8 @@ Solution centred(const CentredValues& v, Column column) {
 /// comment): their states (U, W, T_x, T_z) at the top and bottom faces.
 /// @param kappa horizontal wavenumber [rad/m] >= 0, not with omega = 0 at kappa = 0
 /// @param omega angular frequency [rad/s]
-inline std::array<detail::Solution, 4> layer_solutions(const Layer& layer, Real kappa, Real omega) {
-  const Real h = layer.thickness;
-  const WaveNumbers w(layer.material, kappa, omega);
+inline std::array<detail::Solution, 4> layer_solutions(Real h, const WaveNumbers& w) {
+  const Real kappa = w.kappa;
   const Complex a = w.alpha, b = w.nu, mu = w.mu, q = w.q, zeta = w.zeta;
   const Real k = kappa;
   const Real reach_p = a.real() * h, reach_s = b.real() * h;
@@ -164,6 +163,11 @@ inline std::array<detail::Solution, 4> layer_solutions(const Layer& layer, Real 
   }
 
   return basis;
+}
+
+/// @brief layer_solutions() from the layer and (kappa [rad/m], omega [rad/s]).
+inline std::array<detail::Solution, 4> layer_solutions(const Layer& layer, Real kappa, Real omega) {
+  return layer_solutions(layer.thickness, WaveNumbers(layer.material, kappa, omega));
 }
 
 /// @brief Dynamic stiffness of a layer for P-SV motion.

@@ -35,34 +35,60 @@ class LayeredGround {
   /// static load on a half-space has no finite settlement).
   bool is_singular(Real kappa, Real omega) const { return halfspace_ && kappa == 0.0 && omega == 0.0; }
 
-  /// @brief 2x2 surface dynamic stiffness, dofs (U, W) with U = u_x / i (see
+  /// @brief 2x2 surface dynamic stiffness [N/m^3], dofs (U, W) with U = u_x / i (see
   /// layer_stiffness()), by condensing the layers from the bottom up
   /// (stiffness_through_layer()).
   /// @param kappa horizontal wavenumber [rad/m] >= 0; @param omega [rad/s]
-  Matrix2c surface_stiffness(Real kappa, Real omega) const {
-    if (kappa == 0.0 && omega == 0.0) return static_uniform_stiffness();
-    Matrix2c below;
-    const Matrix2c* support = nullptr;  // null: rigid base
-    if (halfspace_) {
-      below = halfspace_stiffness(*halfspace_, kappa, omega);
-      support = &below;
-    }
-    for (auto layer = layers_.rbegin(); layer != layers_.rend(); ++layer) {
-      below = stiffness_through_layer(*layer, kappa, omega, support);
-      support = &below;
-    }
-    return below;
-  }
+  Matrix2c surface_stiffness(Real kappa, Real omega) const { return at_frequency(omega).surface_stiffness(kappa); }
 
   /// @brief G(kappa, omega): vertical surface displacement per unit vertical surface point
   /// load in the 2D wavenumber domain [m^3/N]; kappa = sqrt(beta^2 + gamma^2).
   /// Returns +inf at the singular point (see is_singular()).
-  Complex surface_compliance(Real kappa, Real omega) const {
-    if (is_singular(kappa, omega)) return Complex(std::numeric_limits<Real>::infinity(), 0.0);
-    const Matrix2c K = surface_stiffness(kappa, omega);
-    // (K^{-1})_{WW} = K_UU / det K
-    return K(0, 0) / (K(0, 0) * K(1, 1) - K(0, 1) * K(1, 0));
-  }
+  Complex surface_compliance(Real kappa, Real omega) const { return at_frequency(omega).surface_compliance(kappa); }
+
+  /// @brief The ground at one angular frequency: the kappa-independent part of every
+  /// material computed once, for evaluating G on a table of wavenumbers.
+  class AtFrequency {
+   public:
+    AtFrequency(const LayeredGround& ground, Real omega) : ground_(&ground), omega_(omega) {
+      layers_.reserve(ground.layers_.size());
+      for (const auto& layer : ground.layers_) layers_.emplace_back(layer.material, omega);
+      if (ground.halfspace_) halfspace_.emplace(*ground.halfspace_, omega);
+    }
+    Real omega() const { return omega_; }
+
+    /// 2x2 surface stiffness at kappa [rad/m] (see LayeredGround::surface_stiffness).
+    Matrix2c surface_stiffness(Real kappa) const {
+      if (kappa == 0.0 && omega_ == 0.0) return ground_->static_uniform_stiffness();
+      Matrix2c below;
+      const Matrix2c* support = nullptr;  // null: rigid base
+      if (halfspace_) {
+        below = halfspace_stiffness(WaveNumbers(*halfspace_, kappa));
+        support = &below;
+      }
+      for (std::size_t j = layers_.size(); j-- > 0;) {
+        below = stiffness_through_layer(ground_->layers_[j].thickness, WaveNumbers(layers_[j], kappa), support);
+        support = &below;
+      }
+      return below;
+    }
+
+    /// G at kappa [rad/m] [m^3/N]; +inf at the singular point.
+    Complex surface_compliance(Real kappa) const {
+      if (ground_->is_singular(kappa, omega_)) return Complex(std::numeric_limits<Real>::infinity(), 0.0);
+      const Matrix2c K = surface_stiffness(kappa);
+      // (K^{-1})_{WW} = K_UU / det K
+      return K(0, 0) / (K(0, 0) * K(1, 1) - K(0, 1) * K(1, 0));
+    }
+
+   private:
+    const LayeredGround* ground_;
+    Real omega_;
+    std::vector<MaterialAtFrequency> layers_;
+    std::optional<MaterialAtFrequency> halfspace_;
+  };
+
+  AtFrequency at_frequency(Real omega) const { return AtFrequency(*this, omega); }
 
  private:
   /// kappa = omega = 0: the static one-dimensional column (series springs); a half-space

@@ -24,9 +24,10 @@ namespace railvib::ground {
 
 /// @brief 2x2 stiffness (dofs U = u_x/i, W) at the top of a layer resting on a substructure
 /// of surface stiffness `below`, or on a rigid base when `below` is null.
-/// @param kappa [rad/m] >= 0; @param omega [rad/s]; not both zero (see LayeredGround).
-inline Matrix2c stiffness_through_layer(const Layer& layer, Real kappa, Real omega, const Matrix2c* below) {
-  const auto basis = layer_solutions(layer, kappa, omega);
+/// @param thickness of the layer [m]; @param waves its wavenumbers at (kappa, omega), not
+/// both zero (see LayeredGround).
+inline Matrix2c stiffness_through_layer(Real thickness, const WaveNumbers& waves, const Matrix2c* below) {
+  const auto basis = layer_solutions(thickness, waves);
   Eigen::Matrix<Complex, 2, 4> E, top_displacement, top_force;
   for (int j = 0; j < 4; ++j) {
     const Vector4c& b = basis[j].bottom;

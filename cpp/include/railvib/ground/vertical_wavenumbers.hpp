@@ -34,6 +34,24 @@ inline Complex decaying_root(Real kappa, Complex k, Real omega) {
   return root;
 }
 
+/// @brief What a material's wave equations need at one angular frequency (independent of
+/// kappa): computed once per frequency and reused over a table of wavenumbers.
+struct MaterialAtFrequency {
+  Real omega = 0.0;  ///< angular frequency [rad/s]
+  Complex mu;        ///< complex shear modulus mu (1 + i eta sgn omega) [Pa]
+  Real q = 0.0;      ///< mu / (lambda + 2 mu) = (k_P / k_S)^2 [-] (one loss factor: real)
+  Complex ks2;       ///< k_S^2 = rho omega^2 / mu [rad^2/m^2]
+  Complex ks, kp;    ///< shear and compressional wavenumbers [rad/m]
+
+  MaterialAtFrequency(const Material& material, Real omega_) : omega(omega_) {
+    mu = material.complex_shear_modulus(omega);
+    q = material.shear_to_p_modulus_ratio();
+    ks2 = material.density * omega * omega / mu;
+    ks = principal_sqrt(ks2);
+    kp = std::sqrt(q) * ks;
+  }
+};
+
 /// @brief Everything the P-SV stiffness matrices need of one material at (kappa, omega).
 struct WaveNumbers {
   Real kappa = 0.0;  ///< horizontal wavenumber [rad/m]
@@ -44,15 +62,12 @@ struct WaveNumbers {
   Complex nu;        ///< S vertical wavenumber sqrt(kappa^2 - k_S^2) [rad/m]
   Complex zeta;      ///< 2 kappa^2 - k_S^2 [rad^2/m^2]
 
-  WaveNumbers(const Material& material, Real kappa_, Real omega) : kappa(kappa_) {
-    mu = material.complex_shear_modulus(omega);
-    q = material.shear_to_p_modulus_ratio();
-    ks2 = material.density * omega * omega / mu;
-    const Complex ks = principal_sqrt(ks2), kp = std::sqrt(q.real()) * ks;  // q is real here
-    alpha = decaying_root(kappa, kp, omega);
-    nu = decaying_root(kappa, ks, omega);
-    zeta = 2.0 * kappa * kappa - ks2;
-  }
+  WaveNumbers(const MaterialAtFrequency& m, Real kappa_)
+      : kappa(kappa_), mu(m.mu), q(m.q), ks2(m.ks2),
+        alpha(decaying_root(kappa_, m.kp, m.omega)), nu(decaying_root(kappa_, m.ks, m.omega)),
+        zeta(2.0 * kappa_ * kappa_ - m.ks2) {}
+  WaveNumbers(const Material& material, Real kappa_, Real omega)
+      : WaveNumbers(MaterialAtFrequency(material, omega), kappa_) {}
 };
 
 }  // namespace railvib::ground
