@@ -6,16 +6,35 @@ wavenumber-frequency domain. Conventions: :mod:`railvib.conventions`.
 
 from __future__ import annotations
 
-from . import presets
+from . import presets, roughness
+from .hertz_contact import HertzContact
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
+from .roughness import RoughnessSpectrum
+from .suspensions import HystereticSpring, ParallelSpringDamper, SpringWithSeriesDamper
+from .third_octave_bands import ThirdOctaveBands
+from .train import Train
+from .vehicle_models import BogieVehicle, FreightBogieVehicle, MatrixVehicle, SingleAxleVehicle, TwoAxleWagon
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "BogieVehicle",
+    "FreightBogieVehicle",
     "HalfSpace",
+    "HertzContact",
+    "HystereticSpring",
     "Layer",
     "LayeredGround",
+    "MatrixVehicle",
+    "ParallelSpringDamper",
+    "RoughnessSpectrum",
+    "SingleAxleVehicle",
     "SingularPointWarning",
+    "SpringWithSeriesDamper",
+    "ThirdOctaveBands",
+    "Train",
+    "TwoAxleWagon",
     "presets",
     "rayleigh_wave_speed",
+    "roughness",
 ]

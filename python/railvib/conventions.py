@@ -24,3 +24,13 @@ TWO_PI = 2.0 * np.pi
 def angular_frequency(frequency):
     """Angular frequency [rad/s] of a frequency [Hz]."""
     return TWO_PI * np.asarray(frequency, dtype=float)
+
+#: Acceleration of gravity for static axle loads [m/s^2]. 9.81 is the value the brief asks for;
+#: the paper's 205.8 kN single-axle load is (19250 + 1750) kg x 9.8 m/s^2 (0.1 % lower).
+GRAVITY = 9.81
+
+#: Default reference velocity of vibration velocity levels [m/s] (ISO 1683:2015, Table 3).
+REFERENCE_VELOCITY = 1e-9
+
+#: Reference roughness of roughness levels [m] (EN 15610 3.3, ISO 3095: L_r = 10 lg(r^2 / r0^2)).
+REFERENCE_ROUGHNESS = 1e-6

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .grounds import GROUNDS
+from .vehicles import VEHICLES
 
 
 def _lookup(kind: str, table: dict, name: str):
@@ -17,6 +18,18 @@ def ground(name: str):
     return _lookup("ground", GROUNDS, name)
 
 
+def vehicle(name: str):
+    """A vehicle preset by name: ``sheng2004_single_axle`` (paper Table 1), ``mk3`` (Table 5)."""
+    return _lookup("vehicle", VEHICLES, name)
+
+
+def roughness(name: str, **options):
+    """A roughness spectrum preset by name (see :func:`railvib.roughness.preset`)."""
+    from ..roughness import preset
+    return preset(name, **options)
+
+
 def names() -> dict:
     """The preset names of every kind."""
-    return {"grounds": sorted(GROUNDS)}
+    from .roughness import ROUGHNESS
+    return {"grounds": sorted(GROUNDS), "vehicles": sorted(VEHICLES), "roughness": sorted(ROUGHNESS)}
