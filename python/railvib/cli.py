@@ -1,7 +1,7 @@
 """The ``railvib`` command line.
 
 For now ``railvib run`` describes the built-in default ground (paper Table 2): its layers,
-wave speeds and surface compliance. The full train prediction replaces it as the later
+wave speeds, surface compliance and the dispersion curves of its Rayleigh-type modes. The full train prediction replaces it as the later
 parts of the model land.
 """
 
@@ -13,6 +13,7 @@ import sys
 import numpy as np
 
 from . import presets
+from .dispersion import dispersion_curves
 
 
 def _describe_ground(name: str) -> str:
@@ -35,7 +36,25 @@ def _describe_ground(name: str) -> str:
     lines.append(f"{'f [Hz]':>8s}" + "".join(f"{'k=' + format(k, 'g'):>12s}" for k in kappa))
     for f, row in zip(frequency, np.abs(G)):
         lines.append(f"{f:8.1f}" + "".join(f"{v:12.4e}" for v in row))
+    lines.append("")
+    lines.extend(_dispersion_table(ground))
     return "\n".join(lines)
+
+
+def _dispersion_table(ground, n_modes: int = 3) -> list:
+    """Phase velocities of the Rayleigh-type modes of the undamped ground, and their cut-ons."""
+    frequency = np.array([2.0, 5.0, 10.0, 13.0, 16.0, 20.0, 30.0, 50.0, 100.0])
+    curves = dispersion_curves(ground, frequency, n_modes)
+    lines = ["dispersion curves of the undamped ground: phase velocity [m/s] of the Rayleigh-type modes"
+             " ('-': not present)"]
+    lines.append(f"{'f [Hz]':>8s}" + "".join(f"{'mode ' + str(n):>10s}" for n in range(n_modes))
+                 + f"{'modes':>8s}")
+    for f, row, count in zip(frequency, curves.phase_velocity, curves.mode_count):
+        lines.append(f"{f:8.1f}" + "".join(f"{'-':>10s}" if np.isnan(c) else f"{c:10.2f}" for c in row)
+                     + f"{count:8d}")
+    lines.append(f"{'cut-on':>8s}" + "".join(f"{'> 100 Hz':>10s}" if np.isnan(fc) else f"{fc:10.2f}"
+                                             for fc in curves.cut_on_frequency) + "  [Hz]")
+    return lines
 
 
 def main(argv=None) -> int:
