@@ -3,7 +3,8 @@
 disba (PyPI; Numba port of Herrmann's surf96, Dunkin's delta matrix) is the established
 Python code. Both compute the first 3 modes on 1-100 Hz in 0.1 Hz steps, side by side in
 one run, each timed as the best of several repeats after a warm-up (disba compiles with
-Numba on first use). Printed: both timings and their ratio, the largest difference where
+Numba on first use), each called as its API is meant to be used: railvib once for all
+modes, disba once per mode (each disba call recomputes the lower modes it starts from). Printed: both timings and their ratio, the largest difference where
 both found a mode, and every point where disba misses a root, jumps to another mode or
 returns a value that is not a root. Each disagreement is judged by railvib's pole-free
 secular function (its mode count changes sign exactly at a root), and railvib's roots are
