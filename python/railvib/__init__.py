@@ -7,6 +7,7 @@ wavenumber-frequency domain. Conventions: :mod:`railvib.conventions`.
 from __future__ import annotations
 
 from . import presets, roughness
+from .dispersion import DispersionCurves, dispersion_curves
 from .hertz_contact import HertzContact
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
 from .roughness import RoughnessSpectrum
@@ -19,6 +20,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "BogieVehicle",
+    "DispersionCurves",
     "FreightBogieVehicle",
     "HalfSpace",
     "HertzContact",
@@ -34,6 +36,7 @@ __all__ = [
     "ThirdOctaveBands",
     "Train",
     "TwoAxleWagon",
+    "dispersion_curves",
     "presets",
     "rayleigh_wave_speed",
     "roughness",
