@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .grounds import GROUNDS
+from .tracks import TRACKS
 
 
 def _lookup(kind: str, table: dict, name: str):
@@ -17,6 +18,12 @@ def ground(name: str):
     return _lookup("ground", GROUNDS, name)
 
 
+def track(name: str):
+    """A track preset by name: ``sheng2004_lighter`` (paper Table 3), ``sheng2004_heavier``
+    (Table 4), ``sheng2004_slab`` (Table 6)."""
+    return _lookup("track", TRACKS, name)
+
+
 def names() -> dict:
     """The preset names of every kind."""
-    return {"grounds": sorted(GROUNDS)}
+    return {"grounds": sorted(GROUNDS), "tracks": sorted(TRACKS)}

@@ -1,0 +1,566 @@
+#pragma once
+/// @file moving_load_fft.hpp
+/// @brief The response of a track on a ground to a moving harmonic load: the wavenumber
+/// integrals of DESIGN.md 3.4 on an adaptive grid, by Eigen's FFT for whole lines and by
+/// direct summation at given points, each with an error estimate.
+///
+/// A unit load exp(i Omega t) moving at speed c in +x. Each wavenumber component is harmonic at
+/// omega = Omega - beta c in the fixed frame, so in the moving frame (xi = x - c t, > 0 ahead)
+///   w_R(xi)    = (1/2pi) int exp(i beta xi) / K_R(beta, Omega - beta c) d beta,
+///   w_G(xi, y) = (1/2pi) int exp(i beta xi) T_G H(beta, y, Omega - beta c) d beta.
+///
+/// The rule. Midpoints of cells of width h: beta_j = o + (j - N/2 + 1/2) h, j = 0..N-1, N a
+/// power of two. The offset o = fmod(Omega/c, h) puts a cell boundary at beta = Omega/c, where
+/// omega changes sign: with hysteretic damping the integrand jumps there (sgn omega), and a
+/// jump on a cell boundary costs the midpoint rule O(h^2) instead of O(h). For Omega = 0 (or
+/// c = 0) o = 0 and no node is ever at beta = 0: the point beta = 0, omega = 0, where k_G of a
+/// half-space vanishes logarithmically, is a cell boundary and never sampled.
+///
+/// The error estimate. Poisson's summation formula gives the rule's result as
+///   sum_n (-1)^n exp(i 2 pi n o / h) w(xi - n L),  L = 2 pi / h:
+/// the exact w plus its aliases one period away (and, for a log-singular integrand, an O(h)
+/// local error). The returned result uses step h; the same integral with step 2h (period L/2,
+/// errors far larger) is formed alongside, and |w_h - w_2h| bounds the error of w_h (it is about
+/// the error of w_2h). The truncation of the range B = N h / 2 is estimated from the power-law
+/// decay |F| ~ |beta|^-p read off the last octave at each end: int_B^inf |F| = |F(B)| B/(p-1).
+/// The grid is adapted (range doubled while the tail is too large, step halved while the step
+/// error is) until both are below tolerance/2 times the response scale max |w| (which includes
+/// w(0), under the load); halving the step reuses the fine samples as the new coarse rule.
+///
+/// Points or lines. At a handful of points (contact offsets, receivers) the sum is done
+/// directly, O(N) per point, exact for the discretised integral, with no interpolation error
+/// to estimate. A whole line (the maximum along the rail, paper Figs 10-11) is one FFT of N
+/// points, on its own grid xi_m = (m - N/2) 2pi/(N h); no interpolation either.
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <unsupported/Eigen/FFT>
+
+#include "railvib/detail/complex_arithmetic.hpp"
+#include "railvib/ground/winkler_foundation.hpp"
+#include "railvib/track/track_ground_coupling.hpp"
+#include "railvib/types.hpp"
+
+namespace railvib::moving_load {
+
+/// @brief A wavenumber rule: cell width and number of cells (a power of two >= 16).
+struct WavenumberGrid {
+  Real step = 0.0;       ///< h [rad/m] of the returned (fine) rule
+  std::size_t size = 0;  ///< N
+  /// Half-width B = N h / 2 [rad/m] of the wavenumber range.
+  Real range() const { return 0.5 * step * static_cast<Real>(size); }
+};
+
+/// @brief Accuracy target and optional user grid.
+struct IntegrationOptions {
+  /// Target: error estimate <= tolerance * max |w| (relative to the response under the load).
+  Real tolerance = 1e-6;
+  /// A user grid: used as given, no adaptation (the estimate is still returned).
+  std::optional<WavenumberGrid> grid;
+  /// Largest N the adaptation may reach.
+  std::size_t max_size = std::size_t(1) << 22;
+};
+
+/// @brief What the integration did and how accurate it is.
+struct IntegrationReport {
+  WavenumberGrid grid;     ///< the fine rule of the result
+  Real offset = 0.0;       ///< o [rad/m]
+  Real scale = 0.0;        ///< max |w| over the outputs and xi = 0 [m/N]
+  Real step_error = 0.0;   ///< max |w_h - w_2h| over the outputs [m/N]
+  Real range_error = 0.0;  ///< truncation estimate [m/N] (inf if the integrand is not decaying)
+  bool converged = false;  ///< both errors <= tolerance/2 * scale
+  Real error() const { return step_error + range_error; }
+};
+
+/// @brief Fills out[i] = F(beta[i]) for n wavenumbers [rad/m] (one batch: one ground call).
+using Integrand = std::function<void(const Real* beta, std::size_t n, Complex* out)>;
+
+namespace detail {
+
+inline bool valid_size(std::size_t n) { return n >= 16 && (n & (n - 1)) == 0; }
+
+inline std::size_t power_of_two_at_least(Real x) {
+  std::size_t n = 16;
+  while (static_cast<Real>(n) < x && n < (std::size_t(1) << 40)) n <<= 1;
+  return n;
+}
+
+/// A midpoint rule and its samples F(beta_j), beta_j = offset + (j - size/2 + 1/2) step.
+/// For sums at fixed points it keeps the running sums and the sample ranges not yet in them,
+/// so that doubling the range adds only the new samples.
+struct Rule {
+  Real step = 0.0;
+  Real offset = 0.0;
+  std::size_t size = 0;
+  std::vector<Complex> samples;
+  /// Index of the first sample above the jump wavenumber, or -1 (no jump correction).
+  std::ptrdiff_t jump = -1;
+  /// Index of the first sample above beta = 0 if the integrand is log-singular there, or -1.
+  std::ptrdiff_t singular = -1;
+  std::vector<std::pair<std::size_t, std::size_t>> pending;  ///< [first, last) not yet summed
+  std::vector<Complex> sums;                                 ///< sum_j F_j exp(i beta_j xi_i), unscaled
+  Real beta(std::size_t j) const { return offset + (static_cast<Real>(j) - 0.5 * static_cast<Real>(size) + 0.5) * step; }
+};
+
+/// Offset o in [0, h) with a cell boundary at beta_jump: beta_jump = o + k h.
+inline Real offset_for(Real beta_jump, Real step) {
+  const Real o = std::fmod(beta_jump, step);
+  return o < 0.0 ? o + step : o;
+}
+
+/// Index of the first sample above the cell boundary at beta_b (beta_b = o + k h), or -1 if
+/// the corrections' three samples on either side are not all there.
+inline std::ptrdiff_t boundary_index(const Rule& r, Real beta_b) {
+  const Real k = std::round((beta_b - r.offset) / r.step) + 0.5 * static_cast<Real>(r.size);
+  return (k >= 3.0 && k + 3.0 <= static_cast<Real>(r.size)) ? static_cast<std::ptrdiff_t>(k) : -1;
+}
+
+/// What the integrand does at the special boundaries: a jump at beta_jump (hysteretic damping,
+/// c > 0) and a log singularity at beta = 0 (Omega = 0 over a ground with no static settlement).
+struct Features {
+  Real beta_jump = 0.0;
+  bool jump = false;
+  bool log_singular = false;
+};
+
+inline void locate_features(Rule& r, const Features& f) {
+  r.jump = f.jump ? boundary_index(r, f.beta_jump) : -1;
+  r.singular = f.log_singular ? boundary_index(r, 0.0) : -1;
+}
+
+inline void sample(const Integrand& F, Rule& r, std::size_t first, std::size_t count) {
+  std::vector<Real> beta(count);
+  for (std::size_t i = 0; i < count; ++i) beta[i] = r.beta(first + i);
+  F(beta.data(), count, r.samples.data() + first);
+}
+
+inline Rule make_rule(const Integrand& F, Real step, std::size_t size, const Features& features) {
+  Rule r;
+  r.step = step;
+  r.offset = offset_for(features.beta_jump, step);
+  r.size = size;
+  r.samples.resize(size);
+  sample(F, r, 0, size);
+  locate_features(r, features);
+  r.pending = {{0, size}};
+  return r;
+}
+
+/// The same step and offset over twice the range: the old samples become the middle half
+/// (their wavenumbers, hence their running sums, are unchanged).
+inline void double_range(const Integrand& F, Rule& r, const Features& features) {
+  const std::size_t n = r.size;
+  std::vector<Complex> old = std::move(r.samples);
+  r.size = 2 * n;
+  r.samples.assign(2 * n, Complex(0.0));
+  std::copy(old.begin(), old.end(), r.samples.begin() + static_cast<std::ptrdiff_t>(n / 2));
+  sample(F, r, 0, n / 2);
+  sample(F, r, n + n / 2, n / 2);
+  for (auto& p : r.pending) p = {p.first + n / 2, p.second + n / 2};
+  r.pending.push_back({0, n / 2});
+  r.pending.push_back({n + n / 2, 2 * n});
+  locate_features(r, features);
+}
+
+/// Adds sum_{j in [first, last)} F_j exp(i beta_j xi_i) to sums[i] for n points. In blocks of
+/// 256 samples, each block by Horner's rule in z = exp(i h xi) (one complex product per term;
+/// backward stable since |z| = 1) times the exact exp(i beta_s xi) of its first sample, so the
+/// rounding stays ~256 eps. Real arithmetic by hand: std::complex products may go through
+/// the NaN-recovering __muldc3.
+inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
+  constexpr std::size_t block = 256;
+  std::vector<Real> acc_re(n), acc_im(n), z_re(n), z_im(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    z_re[i] = std::cos(r.step * xi[i]);
+    z_im[i] = std::sin(r.step * xi[i]);
+  }
+  for (std::size_t s = first; s < last; s += block) {
+    const std::size_t e = std::min(last, s + block);
+    const Complex top = r.samples[e - 1];
+    for (std::size_t i = 0; i < n; ++i) {
+      acc_re[i] = top.real();
+      acc_im[i] = top.imag();
+    }
+    for (std::size_t j = e - 1; j-- > s;) {
+      const Real fr = r.samples[j].real(), fi = r.samples[j].imag();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Real ar = acc_re[i], ai = acc_im[i];
+        acc_re[i] = ar * z_re[i] - ai * z_im[i] + fr;
+        acc_im[i] = ar * z_im[i] + ai * z_re[i] + fi;
+      }
+    }
+    const Real b0 = r.beta(s);
+    for (std::size_t i = 0; i < n; ++i) sums[i] += std::polar(1.0, b0 * xi[i]) * Complex(acc_re[i], acc_im[i]);
+  }
+}
+
+/// The Euler-Maclaurin correction of the midpoint rule at the jump beta_c (a cell boundary):
+///   int = h sum f(mid) + (h^2/24) [f'(beta_c-) - f'(beta_c+)] + O(h^4),
+/// with f = F exp(i beta xi) / 2pi and the one-sided derivatives from the three samples on each
+/// side, f'(0+) = (-2 f(h/2) + 3 f(3h/2) - f(5h/2)) / h + O(h^2) (derivative at 0 of the
+/// quadratic through them). The weights below are these, times h^2/24 and 1/2pi.
+/// `phase(k)` returns exp(i beta_k xi) for the six samples k = jump-3 .. jump+2.
+template <class Phase>
+Complex jump_correction(const Rule& r, Phase&& phase) {
+  const std::ptrdiff_t k = r.jump;
+  auto f = [&](std::ptrdiff_t j) { return r.samples[static_cast<std::size_t>(j)] * phase(j); };
+  const Complex right = -2.0 * f(k) + 3.0 * f(k + 1) - f(k + 2);
+  const Complex left = 2.0 * f(k - 1) - 3.0 * f(k - 2) + f(k - 3);  // = h f'(beta_c-)
+  return (r.step / (24.0 * 2.0 * pi)) * (left - right);
+}
+
+/// The correction of the midpoint rule for a log singularity at the cell boundary beta = 0.
+/// Near 0, F = A_+- log|beta| + B_+- + C_+- |beta| + ... on either side. For g(t) = log t the
+/// rule over t > 0 with nodes (j + 1/2) h overshoots: h sum log((j+1/2)h) - int log t dt
+/// -> (h/2) log 2 (Stirling: log Gamma(M + 1/2) - log Gamma(1/2) - (M log M - M) -> log(2)/2).
+/// So the rule exceeds the integral by (h/2pi)(log 2 / 2)(A_+ + A_-); exp(i beta xi) = 1 + O(beta)
+/// at the singularity leaves only O(h^2 log h). A_+- from the second difference of the three
+/// samples at |beta| = h/2, 3h/2, 5h/2 on each side, which cancels B and C:
+///   f1 - 2 f2 + f3 = A (log(1/2) - 2 log(3/2) + log(5/2)) = A log(5/9).
+/// The remaining error is O(h^2 log h) instead of O(h).
+inline Complex log_correction(const Rule& r) {
+  const std::ptrdiff_t k = r.singular;
+  auto F = [&](std::ptrdiff_t j) { return r.samples[static_cast<std::size_t>(j)]; };
+  const Real log_ratio = std::log(5.0 / 9.0);
+  const Complex a_plus = (F(k) - 2.0 * F(k + 1) + F(k + 2)) / log_ratio;
+  const Complex a_minus = (F(k - 1) - 2.0 * F(k - 2) + F(k - 3)) / log_ratio;
+  return -(r.step / (2.0 * pi)) * (0.5 * std::log(2.0)) * (a_plus + a_minus);
+}
+
+/// The rule's result at n points: (h/2pi) times the running sums (brought up to date) plus the
+/// jump correction.
+inline void point_values(Rule& r, const Real* xi, std::size_t n, Complex* out) {
+  if (r.sums.size() != n) {
+    r.sums.assign(n, Complex(0.0));
+    r.pending = {{0, r.size}};
+  }
+  for (const auto& p : r.pending) add_sums(r, p.first, p.second, xi, n, r.sums.data());
+  r.pending.clear();
+  const Real w = r.step / (2.0 * pi);
+  const Complex singular = r.singular >= 0 ? log_correction(r) : Complex(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i] = w * r.sums[i] + singular;
+    if (r.jump >= 0) out[i] += jump_correction(r, [&](std::ptrdiff_t j) { return std::polar(1.0, r.beta(static_cast<std::size_t>(j)) * xi[i]); });
+  }
+}
+
+/// The rule at all xi_m = (m - N/2) dxi, dxi = 2pi/(N h), by one inverse FFT of N points.
+/// beta_j xi_m = o xi_m + (2pi/N)(j - N/2 + 1/2)(m - N/2), and for N/2 even
+/// exp(i (2pi/N)(j - N/2)(m - N/2)) = exp(i 2pi j m/N) (-1)^j (-1)^m, so
+///   w_m = (h/2pi) exp(i o xi_m) (-1)^m exp(i pi (m - N/2)/N) sum_j (-1)^j F_j exp(i 2pi j m/N),
+/// the last sum being Eigen's unscaled inverse transform (kissfft; N a power of two >= 16:
+/// fast, and clear of its N = 1 crash). The pointer overload: the MatrixBase one rejects Ref.
+inline void fft_line(const Rule& r, Eigen::FFT<Real>& fft, std::vector<Complex>& out) {
+  const std::size_t n = r.size;
+  std::vector<Complex> in(n);
+  for (std::size_t j = 0; j < n; ++j) in[j] = (j & 1) ? -r.samples[j] : r.samples[j];
+  out.resize(n);
+  fft.SetFlag(Eigen::FFT<Real>::Unscaled);
+  fft.inv(out.data(), in.data(), static_cast<Eigen::Index>(n));
+  const Real dxi = 2.0 * pi / (static_cast<Real>(n) * r.step);
+  const Real w = r.step / (2.0 * pi);
+  const Complex singular = r.singular >= 0 ? log_correction(r) : Complex(0.0);
+  for (std::size_t m = 0; m < n; ++m) {
+    const Real centred = static_cast<Real>(m) - 0.5 * static_cast<Real>(n);
+    const Real xi = centred * dxi;
+    out[m] *= ((m & 1) ? -w : w) * std::polar(1.0, r.offset * xi + pi * centred / static_cast<Real>(n));
+    out[m] += singular;
+    if (r.jump >= 0) {
+      // The six phases exp(i beta_k xi) = exp(i beta_jump xi) exp(i (k - jump + 1/2) h xi).
+      const Real beta_jump = r.beta(static_cast<std::size_t>(r.jump)) - 0.5 * r.step;
+      const Complex base = std::polar(1.0, beta_jump * xi), half = std::polar(1.0, 0.5 * r.step * xi);
+      const Complex z = half * half, zi = std::conj(z), hi = std::conj(half);
+      const Complex p0 = base * half, m0 = base * hi;  // k = jump, jump - 1
+      const Complex table[6] = {m0 * zi * zi, m0 * zi, m0, p0, p0 * z, p0 * z * z};
+      out[m] += jump_correction(r, [&](std::ptrdiff_t j) { return table[j - r.jump + 3]; });
+    }
+  }
+}
+
+/// Truncation estimate (1/2pi) int_{|beta|>B} |F|, from |F| ~ |beta|^-p over the last octave.
+/// The factor 2 covers the uncertainty of p read off one octave. Sets `decaying` false if p <=
+/// 1.5 at either end (not yet in the asymptotic decay: the range must grow).
+inline Real tail_estimate(const Rule& r, bool& decaying) {
+  decaying = true;
+  Real total = 0.0;
+  const std::size_t n = r.size;
+  const std::size_t ends[2] = {0, n - 1}, halves[2] = {n / 4, 3 * n / 4};
+  for (int side = 0; side < 2; ++side) {
+    const Real fe = std::abs(r.samples[ends[side]]), fh = std::abs(r.samples[halves[side]]);
+    if (fe == 0.0) continue;
+    const Real be = std::abs(r.beta(ends[side])), bh = std::abs(r.beta(halves[side]));
+    Real p = std::log(fh / fe) / std::log(be / bh);
+    if (!(p > 1.5)) {
+      decaying = false;
+      p = 1.5;
+    }
+    total += 2.0 * fe * be / ((p - 1.0) * 2.0 * pi);
+  }
+  return total;
+}
+
+/// What one evaluation of the rules gives: the response scale and the step error.
+struct Measured {
+  Real scale;
+  Real step_error;
+};
+
+/// @brief The adaptive loop shared by points and lines. `measure(fine, coarse)` forms the
+/// outputs of both rules, keeps those of the fine one, and returns scale and step error.
+template <class Measure>
+IntegrationReport integrate(const Integrand& F, const Features& features, WavenumberGrid start, bool adapt,
+                            const IntegrationOptions& options, Measure&& measure) {
+  Rule fine = make_rule(F, start.step, start.size, features);
+  Rule coarse = make_rule(F, 2.0 * start.step, start.size / 2, features);
+  IntegrationReport report;
+  for (;;) {
+    const Measured m = measure(fine, coarse);
+    bool decaying = true;
+    const Real tail = tail_estimate(fine, decaying);
+    report.grid = WavenumberGrid{fine.step, fine.size};
+    report.offset = fine.offset;
+    report.scale = m.scale;
+    report.step_error = m.step_error;
+    report.range_error = decaying ? tail : std::numeric_limits<Real>::infinity();
+    const Real target = 0.5 * options.tolerance * m.scale;
+    const bool range_ok = report.range_error <= target, step_ok = m.step_error <= target;
+    report.converged = range_ok && step_ok;
+    if (!adapt || report.converged || 2 * fine.size > options.max_size) break;
+    if (!range_ok) {
+      double_range(F, fine, features);
+      double_range(F, coarse, features);
+    } else {
+      coarse = std::move(fine);  // the fine rule at step h is the coarse rule of step h/2
+      fine = make_rule(F, 0.5 * coarse.step, 2 * coarse.size, features);
+    }
+  }
+  if (std::isinf(report.range_error)) {
+    // Not yet decaying at the largest range allowed: report the power-law floor, not inf.
+    bool decaying = true;
+    report.range_error = tail_estimate(fine, decaying);
+  }
+  return report;
+}
+
+inline void check_finite(Real value, const char* name, bool non_negative) {
+  if (!std::isfinite(value) || (non_negative && value < 0.0))
+    throw std::invalid_argument(std::string(name) + (non_negative ? " must be finite and >= 0" : " must be finite"));
+}
+
+}  // namespace detail
+
+/// @brief A whole line of the response on the FFT's own grid.
+struct ResponseLine {
+  std::vector<Real> xi;         ///< moving coordinate [m], > 0 ahead of the load
+  std::vector<Complex> values;  ///< receptance [m/N]
+  std::vector<Real> errors;     ///< error estimate per point [m/N]
+  IntegrationReport report;
+};
+
+/// @brief Receptances of a track on a ground under a moving harmonic load (paper Section 2.2).
+class MovingLoad {
+ public:
+  /// @throws std::invalid_argument if coupling is null
+  explicit MovingLoad(std::shared_ptr<const track::TrackGroundCoupling> coupling) : coupling_(std::move(coupling)) {
+    if (!coupling_) throw std::invalid_argument("coupling must not be null");
+    // Hysteretic damping anywhere makes the integrand jump where omega changes sign. The only
+    // ground known to be free of it is the (viscous) Winkler bed; any other is assumed to
+    // have it. Without a jump the correction would only add an O(h^4) error to a rule that
+    // converges faster.
+    hysteretic_ = dynamic_cast<const ground::WinklerFoundation*>(&coupling_->ground()) == nullptr;
+    const auto& t = coupling_->track();
+    for (const auto& node : t.nodes())
+      for (const auto& b : node.beams) hysteretic_ = hysteretic_ || b.loss_factor > 0.0;
+    for (const auto& sp : t.springs()) hysteretic_ = hysteretic_ || sp.loss_factor > 0.0;
+    // A ground whose static stiffness k_G(beta, 0) falls by more than a quarter from beta = 1e-3
+    // to 1e-6 rad/m has no finite static settlement under a line load: k_G ~ 1/log(1/|beta|), as
+    // over a half-space (a halving there); a Winkler bed or a layer on a rigid base stays put.
+    const Real probe_beta[2] = {1e-3, 1e-6}, probe_omega[2] = {0.0, 0.0};
+    Complex probe_kg[2];
+    coupling_->ground().stiffness(probe_beta, probe_omega, 2, probe_kg);
+    log_singular_ = std::abs(probe_kg[1]) < 0.75 * std::abs(probe_kg[0]);
+  }
+
+  const track::TrackGroundCoupling& coupling() const { return *coupling_; }
+
+  /// @brief The wavenumber [rad/m] at which the rail's integrand starts to fall as beta^-4:
+  /// the largest of (|K_R(probe)|/EI)^(1/4) (the rail on its support), (m Omega^2/EI)^(1/4) (the
+  /// free bending wave) and c sqrt(m/EI) (where EI beta^4 overtakes m (beta c)^2). It sets the
+  /// first grid only; the adaptation finds the rest. The probe is beta = 0 unless Omega = 0,
+  /// where beta = 0 would sample the ground's static singularity.
+  Real characteristic_wavenumber(Real Omega, Real speed) const {
+    const auto& rail = coupling_->track().rail();
+    Real mass = coupling_->track().nodes()[0].mass;
+    for (const auto& b : coupling_->track().nodes()[0].beams) mass += b.mass;
+    const Real probe = Omega != 0.0 ? 0.0 : 1e-3, w = Omega - probe * speed;
+    Complex kr;
+    coupling_->condense(&probe, &w, 1, &kr, nullptr);
+    const Real ei = rail.bending_stiffness;
+    Real beta = std::max({std::pow(std::abs(kr) / ei, 0.25), std::pow(mass * Omega * Omega / ei, 0.25),
+                          speed * std::sqrt(mass / ei)});
+    if (!(beta > 1e-3) || !std::isfinite(beta)) beta = std::isfinite(beta) ? 1e-3 : 1.0;
+    return beta;
+  }
+
+  /// @brief w_R(xi_i) [m/N] per unit rail load at n points.
+  /// @param Omega load angular frequency [rad/s] >= 0; @param speed c [m/s] >= 0
+  /// @param xi moving coordinates [m]; @param values out, n; @param errors out, n (nullable)
+  IntegrationReport rail_receptance(Real Omega, Real speed, const Real* xi, std::size_t n, Complex* values, Real* errors,
+                                    const IntegrationOptions& options = {}) const {
+    return points(rail_integrand(Omega, speed), Omega, speed, xi, n, values, errors, options);
+  }
+
+  /// @brief w_G(xi_i, y) [m/N] per unit rail load at n points and one lateral offset y [m].
+  IntegrationReport ground_receptance(Real Omega, Real speed, Real y, const Real* xi, std::size_t n, Complex* values,
+                                      Real* errors, const IntegrationOptions& options = {}) const {
+    detail::check_finite(y, "y [m]", false);
+    return points(ground_integrand(Omega, speed, y), Omega, speed, xi, n, values, errors, options);
+  }
+
+  /// @brief w_R on the FFT grid for |xi| <= half_length [m], spacing <= max_spacing [m].
+  ResponseLine rail_line(Real Omega, Real speed, Real half_length, Real max_spacing,
+                         const IntegrationOptions& options = {}) const {
+    return line(rail_integrand(Omega, speed), Omega, speed, half_length, max_spacing, options);
+  }
+
+  /// @brief w_G(., y) on the FFT grid for |xi| <= half_length [m], spacing <= max_spacing [m].
+  ResponseLine ground_line(Real Omega, Real speed, Real y, Real half_length, Real max_spacing,
+                           const IntegrationOptions& options = {}) const {
+    detail::check_finite(y, "y [m]", false);
+    return line(ground_integrand(Omega, speed, y), Omega, speed, half_length, max_spacing, options);
+  }
+
+ private:
+  Integrand rail_integrand(Real Omega, Real speed) const {
+    return [this, Omega, speed](const Real* beta, std::size_t n, Complex* out) {
+      std::vector<Real> omega(n);
+      for (std::size_t i = 0; i < n; ++i) omega[i] = Omega - beta[i] * speed;
+      coupling_->condense(beta, omega.data(), n, out, nullptr);
+      for (std::size_t i = 0; i < n; ++i) out[i] = railvib::detail::reciprocal(out[i]);
+    };
+  }
+
+  Integrand ground_integrand(Real Omega, Real speed, Real y) const {
+    return [this, Omega, speed, y](const Real* beta, std::size_t n, Complex* out) {
+      std::vector<Real> omega(n);
+      for (std::size_t i = 0; i < n; ++i) omega[i] = Omega - beta[i] * speed;
+      coupling_->ground_displacement(beta, omega.data(), n, y, out);
+    };
+  }
+
+  static void check_load(Real Omega, Real speed, const IntegrationOptions& options) {
+    detail::check_finite(Omega, "Omega [rad/s]", true);
+    detail::check_finite(speed, "speed [m/s]", true);
+    if (!(options.tolerance > 0.0 && std::isfinite(options.tolerance)))
+      throw std::invalid_argument("tolerance must be finite and > 0");
+    if (options.grid && !(options.grid->step > 0.0 && std::isfinite(options.grid->step) && detail::valid_size(options.grid->size)))
+      throw std::invalid_argument("grid step [rad/m] must be > 0 and grid size a power of two >= 16");
+  }
+
+  // The jump correction needs a jump (hysteretic damping, c > 0) away from beta = 0. At Omega = 0
+  // the jump is at beta = 0, where over a half-space the integrand is also log-singular and no
+  // one-sided derivative exists; there the log correction applies (if the ground is singular),
+  // and the jump in the regular part costs the midpoint rule only O(h^2) at a cell boundary.
+  detail::Features features(Real Omega, Real speed) const {
+    detail::Features f;
+    f.beta_jump = speed > 0.0 ? Omega / speed : 0.0;
+    f.jump = hysteretic_ && speed > 0.0 && Omega > 0.0;
+    f.log_singular = log_singular_ && Omega == 0.0;
+    return f;
+  }
+
+  // First grid: range 8 beta_s (the integrand is down ~8^4 there), coarse alias period L/2 =
+  // pi/h reaching beyond the farthest distance by 8 characteristic wavelengths (16 pi/beta_s).
+  WavenumberGrid first_grid(Real Omega, Real speed, Real distance, Real min_range) const {
+    const Real beta_s = characteristic_wavenumber(Omega, speed);
+    const Real range = std::max(8.0 * beta_s, min_range);
+    const Real step = pi / (2.0 * (distance + 16.0 * pi / beta_s));
+    return WavenumberGrid{step, detail::power_of_two_at_least(2.0 * range / step)};
+  }
+
+  IntegrationReport points(const Integrand& F, Real Omega, Real speed, const Real* xi, std::size_t n, Complex* values,
+                           Real* errors, const IntegrationOptions& options) const {
+    check_load(Omega, speed, options);
+    std::vector<Real> at(n + 1, 0.0);  // at[0] = 0: the response under the load sets the scale
+    Real distance = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      detail::check_finite(xi[i], "xi [m]", false);
+      at[i + 1] = xi[i];
+      distance = std::max(distance, std::abs(xi[i]));
+    }
+    const WavenumberGrid start = options.grid ? *options.grid : first_grid(Omega, speed, distance, 0.0);
+    std::vector<Complex> wf(n + 1), wc(n + 1);
+    std::vector<Real> diff(n + 1);
+    auto measure = [&](detail::Rule& fine, detail::Rule& coarse) {
+      detail::point_values(fine, at.data(), n + 1, wf.data());
+      detail::point_values(coarse, at.data(), n + 1, wc.data());
+      detail::Measured m{0.0, 0.0};
+      for (std::size_t i = 0; i <= n; ++i) {
+        diff[i] = std::abs(wf[i] - wc[i]);
+        m.scale = std::max(m.scale, std::abs(wf[i]));
+        m.step_error = std::max(m.step_error, diff[i]);
+      }
+      return m;
+    };
+    const IntegrationReport report =
+        detail::integrate(F, features(Omega, speed), start, !options.grid, options, measure);
+    for (std::size_t i = 0; i < n; ++i) {
+      values[i] = wf[i + 1];
+      if (errors) errors[i] = diff[i + 1] + report.range_error;
+    }
+    return report;
+  }
+
+  ResponseLine line(const Integrand& F, Real Omega, Real speed, Real half_length, Real max_spacing,
+                    const IntegrationOptions& options) const {
+    check_load(Omega, speed, options);
+    if (!(half_length > 0.0 && std::isfinite(half_length))) throw std::invalid_argument("half_length [m] must be > 0");
+    if (!(max_spacing > 0.0 && std::isfinite(max_spacing))) throw std::invalid_argument("max_spacing [m] must be > 0");
+    // Output spacing 2pi/(N h) = pi/B: the range must reach pi/max_spacing.
+    const WavenumberGrid start =
+        options.grid ? *options.grid : first_grid(Omega, speed, half_length, pi / max_spacing);
+    Eigen::FFT<Real> fft;
+    std::vector<Complex> lf, lc;
+    ResponseLine out;
+    auto measure = [&](const detail::Rule& fine, const detail::Rule& coarse) {
+      detail::fft_line(fine, fft, lf);
+      detail::fft_line(coarse, fft, lc);
+      // Both grids have spacing 2pi/(N h); the coarse one (N/2 points) is the middle half.
+      const std::size_t n = fine.size, quarter = n / 4;
+      const Real dxi = 2.0 * pi / (static_cast<Real>(n) * fine.step);
+      out.xi.clear();
+      out.values.clear();
+      out.errors.clear();
+      detail::Measured m{0.0, 0.0};
+      for (std::size_t k = quarter; k < n - quarter; ++k) {
+        const Real x = (static_cast<Real>(k) - 0.5 * static_cast<Real>(n)) * dxi;
+        if (std::abs(x) > half_length) continue;
+        const Real d = std::abs(lf[k] - lc[k - quarter]);
+        out.xi.push_back(x);
+        out.values.push_back(lf[k]);
+        out.errors.push_back(d);
+        m.scale = std::max(m.scale, std::abs(lf[k]));
+        m.step_error = std::max(m.step_error, d);
+      }
+      return m;
+    };
+    out.report = detail::integrate(F, features(Omega, speed), start, !options.grid, options, measure);
+    for (auto& e : out.errors) e += out.report.range_error;
+    return out;
+  }
+
+  std::shared_ptr<const track::TrackGroundCoupling> coupling_;
+  bool hysteretic_ = true;
+  bool log_singular_ = false;
+};
+
+}  // namespace railvib::moving_load

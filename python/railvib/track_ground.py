@@ -1,0 +1,270 @@
+"""A track on a ground and its response to a moving harmonic load (paper Section 2.2).
+
+A unit vertical load ``exp(i 2 pi f t)`` moves along the rail at speed c in +x. In the frame
+moving with it (``xi = x - c t``, positive ahead of the load) the response is harmonic at the
+load frequency (paper Eq. 11); the receptances are the wavenumber integrals
+
+    w_R(xi)    = (1/2pi) int exp(i beta xi) / K_R(beta, Omega - beta c) d beta,
+    w_G(xi, y) = (1/2pi) int exp(i beta xi) T_G H(beta, y, Omega - beta c) d beta,
+
+evaluated in the C++ engine (``cpp/include/railvib/moving_load/moving_load_fft.hpp``) on a
+wavenumber grid chosen automatically and returned with an error estimate.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Optional, Union
+
+import numpy as np
+
+from . import _core
+from ._validation import finite_array, finite_number
+from .conventions import angular_frequency
+from .layered_ground import LayeredGround
+from .track_models import BallastedTrack, SlabTrack, TrackStack
+from .winkler import WinklerFoundation
+
+DEFAULT_TOLERANCE = 1e-6
+MAX_GRID_SIZE = 1 << 22
+
+
+class ConvergenceWarning(RuntimeWarning):
+    """The wavenumber grid reached its largest size before meeting the tolerance."""
+
+
+@dataclass(frozen=True)
+class WavenumberGrid:
+    """A user wavenumber grid: cell width ``step`` [rad/m] and ``size`` cells (a power of two
+    >= 16), midpoints ``beta_j = o + (j - size/2 + 1/2) step`` over about ``[-range, range]``."""
+
+    step: float
+    size: int
+
+    def __post_init__(self):
+        object.__setattr__(self, "step", finite_number("grid step [rad/m]", self.step, minimum=0.0,
+                                                       minimum_inclusive=False))
+        size = int(self.size)
+        if size != self.size or size < 16 or size & (size - 1):
+            raise ValueError(f"grid size must be a power of two >= 16, got {self.size!r}")
+        object.__setattr__(self, "size", size)
+
+    @property
+    def range(self) -> float:
+        """Half-width of the wavenumber range, ``size * step / 2`` [rad/m]."""
+        return 0.5 * self.size * self.step
+
+
+@dataclass(frozen=True)
+class MovingLoadResult:
+    """Receptances and how they were obtained.
+
+    values: complex receptance [m/N]; error_estimate: its error bound [m/N], same shape
+    (``|w_h - w_2h|`` plus the range truncation estimate). Per load frequency: the grid of the
+    result (``wavenumber_step`` [rad/m], ``wavenumber_range`` [rad/m], ``grid_size``) and
+    whether the tolerance was met (``converged``).
+    """
+
+    values: np.ndarray
+    error_estimate: np.ndarray
+    wavenumber_step: np.ndarray
+    wavenumber_range: np.ndarray
+    grid_size: np.ndarray
+    converged: np.ndarray
+
+
+@dataclass(frozen=True)
+class ResponseLine:
+    """A receptance along a whole line on the FFT's own grid (no interpolation).
+
+    x: moving coordinate [m]; values [m/N]; error_estimate [m/N]; the grid and convergence
+    as in :class:`MovingLoadResult` (scalars).
+    """
+
+    x: np.ndarray
+    values: np.ndarray
+    error_estimate: np.ndarray
+    wavenumber_step: float
+    wavenumber_range: float
+    grid_size: int
+    converged: bool
+
+
+Ground = Union[WinklerFoundation, LayeredGround]
+
+
+def _ground_under_track(ground, contact_width: float):
+    """The engine's GroundUnderTrack for a ground and the track's contact width [m]."""
+    if isinstance(ground, WinklerFoundation):
+        return _core.WinklerFoundation(stiffness=ground.stiffness, damping=ground.damping)
+    if isinstance(ground, LayeredGround):
+        # The layered ground under a track (integrals across the contact width) plugs in here.
+        raise NotImplementedError("a LayeredGround under a track needs the strip integrals "
+                                  "(LayeredGroundUnderTrack), not yet in this build")
+    raise ValueError(f"ground must be a railvib.WinklerFoundation or railvib.LayeredGround, "
+                     f"got {type(ground).__name__}")
+
+
+class TrackGround:
+    """A track on a ground: ``TrackGround(track, ground)``.
+
+    track: :class:`~railvib.BallastedTrack`, :class:`~railvib.SlabTrack` or
+    :class:`~railvib.TrackStack`. ground: :class:`~railvib.WinklerFoundation` (a layered
+    ground once its strip integrals land).
+    """
+
+    def __init__(self, track: Union[TrackStack, BallastedTrack, SlabTrack], ground: Ground):
+        if not isinstance(track, (TrackStack, BallastedTrack, SlabTrack)):
+            raise ValueError(f"track must be a railvib.BallastedTrack, SlabTrack or TrackStack, "
+                             f"got {type(track).__name__}")
+        self.track = track
+        self.ground = ground
+        stack = track.as_stack()
+        nodes, springs = stack._engine_layout()
+        self._engine = _core.TrackGround(nodes=nodes, springs=springs,
+                                         ground=_ground_under_track(ground, stack.contact_width))
+
+    # ------------------------------------------------------------------ (beta, omega) domain
+    def rail_stiffness(self, wavenumber, frequency):
+        """``(K_R, T_G)`` at wavenumber beta [rad/m] and frequency f [Hz] (any signs; broadcast).
+
+        K_R: rail force per rail displacement [N/m^2]; T_G: force per length on the ground per
+        unit rail force [-]. Stationary harmonic (no load motion): omega = 2 pi f.
+        """
+        beta, freq = np.broadcast_arrays(finite_array("wavenumber [rad/m]", wavenumber),
+                                         finite_array("frequency [Hz]", frequency))
+        kr, tg = self._engine.condense(beta=np.ascontiguousarray(beta).ravel(),
+                                       omega=np.ascontiguousarray(angular_frequency(freq)).ravel())
+        return kr.reshape(beta.shape), tg.reshape(beta.shape)
+
+    # ------------------------------------------------------------------ moving loads
+    @staticmethod
+    def _load(frequency, speed):
+        freq = finite_array("frequency [Hz]", frequency, minimum=0.0)
+        if freq.ndim > 1:
+            raise ValueError("frequency must be a number or a 1D array [Hz]")
+        speed = finite_number("speed [m/s]", speed, minimum=0.0)
+        return freq, speed
+
+    @staticmethod
+    def _grid(tolerance, grid):
+        tolerance = finite_number("tolerance", tolerance, minimum=0.0, minimum_inclusive=False)
+        if grid is None:
+            return dict(tolerance=tolerance, max_size=MAX_GRID_SIZE)
+        if not isinstance(grid, WavenumberGrid):
+            grid = WavenumberGrid(*grid)
+        return dict(tolerance=tolerance, step=grid.step, size=grid.size, max_size=MAX_GRID_SIZE)
+
+    @staticmethod
+    def _warn(converged, what):
+        if not np.all(converged):
+            warnings.warn(f"{what}: the wavenumber grid reached {MAX_GRID_SIZE} points before the "
+                          "tolerance was met; see error_estimate", ConvergenceWarning, stacklevel=3)
+
+    def _result(self, freq, shape, values, errors, report, full_output, what):
+        self._warn(report["converged"], what)
+        out_shape = freq.shape + shape
+        result = MovingLoadResult(values=values.reshape(out_shape), error_estimate=errors.reshape(out_shape),
+                                  wavenumber_step=report["step"].reshape(freq.shape),
+                                  wavenumber_range=report["range"].reshape(freq.shape),
+                                  grid_size=report["size"].reshape(freq.shape),
+                                  converged=np.asarray(report["converged"], dtype=bool).reshape(freq.shape))
+        return result if full_output else result.values
+
+    def rail_receptance(self, frequency, speed, x, *, tolerance: float = DEFAULT_TOLERANCE,
+                        grid: Optional[WavenumberGrid] = None, full_output: bool = False):
+        """w_R(xi = x): rail displacement per unit moving load [m/N].
+
+        frequency: load frequency f [Hz] >= 0 (0: a moving constant load), a number or a 1D
+        array; speed: c [m/s] >= 0; x: moving coordinate [m] (> 0 ahead of the load), any
+        shape. Returns a complex array of shape ``frequency.shape + x.shape``, or with
+        ``full_output=True`` a :class:`MovingLoadResult` with the error estimate. tolerance:
+        target error relative to the largest |w| (including the one under the load); grid: a
+        :class:`WavenumberGrid` to use instead of the automatic one.
+        """
+        freq, speed = self._load(frequency, speed)
+        xi = finite_array("x [m]", x)
+        kw = self._grid(tolerance, grid)
+        values, errors, report = self._engine.rail_receptance(
+            Omega=np.atleast_1d(angular_frequency(freq)), speed=speed, xi=xi.ravel(), **kw)
+        return self._result(freq, xi.shape, values, errors, report, full_output, "rail_receptance")
+
+    def ground_receptance(self, frequency, speed, x, y, *, tolerance: float = DEFAULT_TOLERANCE,
+                          grid: Optional[WavenumberGrid] = None, full_output: bool = False):
+        """w_G(xi = x, y): ground-surface displacement per unit moving rail load [m/N].
+
+        As :meth:`rail_receptance`, with y the lateral offset from the track centreline [m];
+        x and y broadcast together. A Winkler foundation answers at y = 0 only.
+        """
+        freq, speed = self._load(frequency, speed)
+        xi, yy = np.broadcast_arrays(finite_array("x [m]", x), finite_array("y [m]", y))
+        kw = self._grid(tolerance, grid)
+        n_freq = max(freq.size, 1)
+        values = np.empty((n_freq, xi.size), dtype=complex)
+        errors = np.empty((n_freq, xi.size))
+        flat_x, flat_y = xi.ravel(), yy.ravel()
+        merged = None
+        for offset in np.unique(flat_y):
+            where = np.flatnonzero(flat_y == offset)
+            v, e, report = self._engine.ground_receptance(
+                Omega=np.atleast_1d(angular_frequency(freq)), speed=speed,
+                xi=np.ascontiguousarray(flat_x[where]), y=float(offset), **kw)
+            values[:, where], errors[:, where] = v, e
+            merged = report if merged is None else _merge_reports(merged, report)
+        return self._result(freq, xi.shape, values, errors, merged, full_output, "ground_receptance")
+
+    def rail_receptance_matrix(self, frequency, speed, positions, *, tolerance: float = DEFAULT_TOLERANCE,
+                               grid: Optional[WavenumberGrid] = None):
+        """The rail receptance matrix at the wheel-rail contacts (paper Eq. 12-15) [m/N].
+
+        positions: a_j [m] of the contacts at t = 0 (the leading one has the largest a).
+        sigma_jk = w_R(a_j - a_k), the rail displacement at contact j per unit load at contact
+        k; non-symmetric when speed > 0. Shape ``frequency.shape + (M, M)``.
+        """
+        a = finite_array("positions [m]", positions)
+        if a.ndim != 1 or a.size == 0:
+            raise ValueError("positions must be a non-empty 1D array [m]")
+        distances, index = np.unique(a[:, None] - a[None, :], return_inverse=True)
+        values = self.rail_receptance(frequency, speed, distances, tolerance=tolerance, grid=grid)
+        return values[..., index.reshape(a.size, a.size)]
+
+    def _line(self, call, frequency, speed, half_length, spacing, tolerance, grid, what):
+        freq = finite_number("frequency [Hz]", frequency, minimum=0.0)
+        speed = finite_number("speed [m/s]", speed, minimum=0.0)
+        half_length = finite_number("half_length [m]", half_length, minimum=0.0, minimum_inclusive=False)
+        spacing = half_length / 100.0 if spacing is None else spacing
+        spacing = finite_number("spacing [m]", spacing, minimum=0.0, minimum_inclusive=False)
+        kw = self._grid(tolerance, grid)
+        x, values, errors, report = call(float(angular_frequency(freq)), speed, half_length, spacing, kw)
+        self._warn(report["converged"], what)
+        return ResponseLine(x=x, values=values, error_estimate=errors, wavenumber_step=float(report["step"][0]),
+                            wavenumber_range=float(report["range"][0]), grid_size=int(report["size"][0]),
+                            converged=bool(report["converged"][0]))
+
+    def rail_receptance_line(self, frequency, speed, half_length, spacing=None, *,
+                             tolerance: float = DEFAULT_TOLERANCE, grid: Optional[WavenumberGrid] = None):
+        """w_R along the rail for |x| <= half_length [m], at a spacing <= ``spacing`` [m]
+        (default half_length/100), by one FFT: a :class:`ResponseLine`. frequency [Hz] >= 0
+        (one value), speed [m/s] >= 0."""
+        return self._line(lambda w, c, h, s, kw: self._engine.rail_line(Omega=w, speed=c, half_length=h,
+                                                                         max_spacing=s, **kw),
+                          frequency, speed, half_length, spacing, tolerance, grid, "rail_receptance_line")
+
+    def ground_receptance_line(self, frequency, speed, half_length, y=0.0, spacing=None, *,
+                               tolerance: float = DEFAULT_TOLERANCE, grid: Optional[WavenumberGrid] = None):
+        """w_G along a line at lateral offset y [m] for |x| <= half_length [m]: a
+        :class:`ResponseLine` (see :meth:`rail_receptance_line`)."""
+        y = finite_number("y [m]", y)
+        return self._line(lambda w, c, h, s, kw: self._engine.ground_line(Omega=w, speed=c, y=y, half_length=h,
+                                                                           max_spacing=s, **kw),
+                          frequency, speed, half_length, spacing, tolerance, grid, "ground_receptance_line")
+
+
+def _merge_reports(a: dict, b: dict) -> dict:
+    """Per-frequency report over several y: the finest grid and the worst convergence."""
+    return dict(step=np.minimum(a["step"], b["step"]), range=np.maximum(a["range"], b["range"]),
+                size=np.maximum(a["size"], b["size"]), scale=np.maximum(a["scale"], b["scale"]),
+                step_error=np.maximum(a["step_error"], b["step_error"]),
+                range_error=np.maximum(a["range_error"], b["range_error"]),
+                converged=list(np.logical_and(a["converged"], b["converged"])))

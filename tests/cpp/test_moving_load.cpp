@@ -1,0 +1,247 @@
+// The track condensation, the moving-load wavenumber integrals and their error estimate:
+// direct solves, Fryba's closed form, a log-singular stand-in ground, the FFT line.
+#include <atomic>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "check.hpp"
+#include "railvib/ground/winkler_foundation.hpp"
+#include "railvib/moving_load/moving_load_fft.hpp"
+#include "railvib/track/track_ground_coupling.hpp"
+
+using namespace railvib;
+using namespace railvib::track;
+using namespace railvib::moving_load;
+
+namespace {
+
+// Sheng et al. (2004) Table 3, per unit length of track.
+TrackStack ballasted() {
+  return TrackStack({StackNode{{EulerBeam{1.26e7, 120.0, 0.01}}, 0.0}, StackNode{{}, 490.0}, StackNode{{}, 0.0}},
+                    {StackSpring{3.5e8, 0.15, 0.0}, StackSpring{3.15e8, 1.0, 1200.0}});
+}
+
+// A floating slab: rail / pad / slab beam + mass / bearing / base slab beam.
+TrackStack floating_slab() {
+  return TrackStack({StackNode{{EulerBeam{1.26e7, 120.0, 0.01}}, 0.0}, StackNode{{EulerBeam{1.11e8, 1500.0, 0.03}}, 200.0},
+                     StackNode{{EulerBeam{5e8, 3000.0, 0.05}}, 0.0}},
+                    {StackSpring{2e8, 0.25, 0.0}, StackSpring{5e7, 0.1, 50.0}});
+}
+
+std::shared_ptr<const TrackGroundCoupling> on_winkler(TrackStack t, Real k, Real c) {
+  return std::make_shared<TrackGroundCoupling>(std::move(t), std::make_shared<ground::WinklerFoundation>(k, c));
+}
+
+// The roots of a complex polynomial sum_k a[k] beta^k (a.back() the leading one) by the
+// Durand-Kerner iteration (all roots at once; quadratic convergence for simple roots), polished
+// by Newton steps; the residual is checked by the callers' comparison.
+std::vector<Complex> polynomial_roots(const std::vector<Complex>& a) {
+  const std::size_t n = a.size() - 1;
+  auto p = [&](Complex x) {
+    Complex v = a[n];
+    for (std::size_t k = n; k-- > 0;) v = v * x + a[k];
+    return v / a[n];
+  };
+  // Start on a circle of the roots' scale |a0/an|^(1/n), at non-symmetric angles.
+  const Real scale = std::pow(std::abs(a[0] / a[n]), 1.0 / static_cast<Real>(n));
+  std::vector<Complex> r(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = scale * std::polar(1.0, 0.4 + 2.0 * pi * static_cast<Real>(i) / n);
+  for (int it = 0; it < 500; ++it)
+    for (std::size_t i = 0; i < n; ++i) {
+      Complex d = 1.0;
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i) d *= r[i] - r[j];
+      r[i] -= p(r[i]) / d;
+    }
+  return r;
+}
+
+// Fryba's beam on a damped Winkler bed under a moving constant load P = 1 (moving frame):
+// EI w'''' - ... : w(xi) = (1/2pi) int exp(i beta xi) / P(beta) d beta, with
+// P(beta) = EI beta^4 - m c^2 beta^2 - i c_d c beta + k (omega = -beta c). Closed by residues:
+// xi >= 0 in the upper half-plane, i sum exp(i r xi)/P'(r); xi < 0 the lower, -i sum.
+Complex fryba(Real EI, Real m, Real k, Real cd, Real c, Real xi) {
+  const std::vector<Complex> a{k, Complex(0.0, -cd * c), -m * c * c, 0.0, EI};
+  Complex w = 0.0;
+  for (const Complex r : polynomial_roots(a)) {
+    const Complex dp = 4.0 * EI * r * r * r - 2.0 * m * c * c * r + Complex(0.0, -cd * c);
+    if (xi >= 0.0 && r.imag() > 0.0) w += I * std::exp(I * r * xi) / dp;
+    if (xi < 0.0 && r.imag() < 0.0) w -= I * std::exp(I * r * xi) / dp;
+  }
+  return w;
+}
+
+// A stand-in for a half-space: k_G(beta, omega) = k0 / log(1 + beta0/|beta|) + i omega c0 tends
+// to 0 like 1/log(1/|beta|) at beta -> 0, omega = 0, as k_G of a static line load on a
+// half-space does. It refuses the singular point itself and counts how often it was asked.
+class LogSingularGround final : public ground::GroundUnderTrack {
+ public:
+  static constexpr Real k0 = 5e7, beta0 = 2.0, c0 = 1e5;
+  mutable std::atomic<int> singular_requests{0};
+  static Complex k_g(Real beta, Real omega) {
+    const Real b = std::abs(beta);
+    return Complex(b == 0.0 ? 0.0 : k0 / std::log1p(beta0 / b), omega * c0);
+  }
+  void stiffness(const Real* beta, const Real* omega, std::size_t n, Complex* out) const override {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (beta[i] == 0.0 && omega[i] == 0.0) {
+        ++singular_requests;
+        throw std::logic_error("sampled k_G at beta = 0, omega = 0");
+      }
+      out[i] = k_g(beta[i], omega[i]);
+    }
+  }
+  void displacement(const Real* beta, const Real* omega, std::size_t n, Real, Complex* out) const override {
+    stiffness(beta, omega, n, out);
+    for (std::size_t i = 0; i < n; ++i) out[i] = 1.0 / out[i];
+  }
+};
+
+}  // namespace
+
+TEST(condensation_matches_direct_solve) {
+  // K_R = 1/u_0 and T_G = k_G u_{n-1} of the assembled system A u = e_0. 1e-11: rounding of a
+  // small LU solve against the recursion, with the stiffness spread of ~1e4 between levels.
+  for (const TrackStack& t : {ballasted(), floating_slab()})
+    for (Real beta : {0.0, 0.3, 1.7, 12.0})
+      for (Real omega : {-600.0, -31.4, 0.0, 31.4, 150.0, 600.0}) {
+        const Complex kg(2e8, 3e7 * (omega > 0 ? 1 : -1));
+        const Eigen::MatrixXcd A = t.assemble(beta, omega, kg);
+        Eigen::VectorXcd e = Eigen::VectorXcd::Zero(A.rows());
+        e(0) = 1.0;
+        const Eigen::VectorXcd u = A.partialPivLu().solve(e);
+        const CondensedTrack c = t.condense(beta, omega, kg);
+        CHECK_NEAR(c.rail_stiffness, 1.0 / u(0), 1e-11);
+        CHECK_NEAR(c.ground_force, kg * u(u.size() - 1), 1e-11);
+      }
+}
+
+TEST(stack_and_winkler_validate) {
+  CHECK_THROWS(TrackStack({StackNode{{}, 1.0}}, {}));
+  CHECK_THROWS(TrackStack({StackNode{{EulerBeam{-1.0, 1.0, 0.0}}, 0.0}}, {}));
+  CHECK_THROWS(TrackStack({StackNode{{EulerBeam{1.0, 1.0, 0.0}}, 0.0}, StackNode{{}, 1.0}}, {StackSpring{0.0, 0.1, 0.0}}));
+  CHECK_THROWS(ground::WinklerFoundation(0.0, 1.0));
+  CHECK_THROWS(ground::WinklerFoundation(1.0, -1.0));
+  const ground::WinklerFoundation w(1e8, 1e4);
+  const Real b = 1.0, om = 10.0;
+  Complex h;
+  CHECK_THROWS(w.displacement(&b, &om, 1, 0.5, &h));
+  w.displacement(&b, &om, 1, 0.0, &h);
+  CHECK_NEAR(h, 1.0 / Complex(1e8, 1e5), 1e-15);
+}
+
+TEST(fryba_beam_on_damped_winkler_bed) {
+  // Beam and bed with 5% of critical viscous damping: the closed form is the residue sum, the
+  // engine's integral agrees to its own estimate (1e-7 here); the issue asks for 1e-4.
+  const Real EI = 6.4e6, m = 60.0, k = 1e8, cd = 2.0 * 0.05 * std::sqrt(k * m);
+  const Real critical = std::pow(4.0 * k * EI / (m * m), 0.25);
+  const MovingLoad ml(std::make_shared<TrackGroundCoupling>(
+      TrackStack({StackNode{{EulerBeam{EI, m, 0.0}}, 0.0}}, {}), std::make_shared<ground::WinklerFoundation>(k, cd)));
+  IntegrationOptions o;
+  o.tolerance = 1e-7;
+  for (Real ratio : {0.5, 0.9}) {
+    const Real c = ratio * critical;
+    const Real xi[3] = {0.0, 1.5, -1.5};
+    Complex w[3];
+    Real err[3];
+    const auto report = ml.rail_receptance(0.0, c, xi, 3, w, err, o);
+    CHECK(report.converged);
+    for (int i = 0; i < 3; ++i) {
+      const Complex ref = fryba(EI, m, k, cd, c, xi[i]);
+      CHECK_NEAR(w[i], ref, 1e-4);
+      CHECK(std::abs(w[i] - ref) <= err[i]);
+    }
+  }
+  // The undamped quartic EI b^4 - m c^2 b^2 + k has a double real root at the critical speed.
+  const Real disc = std::pow(m * critical * critical, 2) - 4.0 * EI * k;
+  CHECK(std::abs(disc) <= 1e-12 * std::pow(m * critical * critical, 2));
+}
+
+TEST(log_singular_ground_is_never_sampled_at_the_singular_point) {
+  // Rail beam straight on the stand-in: F = 1/(EI b^4 - m (b c)^2 + k_G(b, -b c)) ~ log(1/|b|)
+  // at b -> 0 for Omega = 0. Reference: (1/2pi) int F, with beta = beta0 exp(-t) (d beta = beta
+  // dt), which turns the log singularity into exponential decay; trapezoid in t (step 2e-3 over
+  // t in [-10, 45]) is then exact to rounding for this analytic, exponentially decaying integrand.
+  const Real EI = 1.26e7, m = 120.0;
+  auto g = std::make_shared<LogSingularGround>();
+  const MovingLoad ml(std::make_shared<TrackGroundCoupling>(TrackStack({StackNode{{EulerBeam{EI, m, 0.0}}, 0.0}}, {}), g));
+  for (Real c : {0.0, 5.0}) {
+    auto F = [&](Real b) { return 1.0 / (EI * b * b * b * b - m * b * b * c * c + LogSingularGround::k_g(b, -b * c)); };
+    Complex ref = 0.0;
+    const Real dt = 2e-3;
+    for (Real t = -10.0; t <= 45.0; t += dt) {
+      const Real b = LogSingularGround::beta0 * std::exp(-t);
+      ref += dt * b * (F(b) + F(-b));
+    }
+    ref /= 2.0 * pi;
+    IntegrationOptions o;
+    o.tolerance = 1e-4;
+    const Real xi = 0.0;
+    Complex w;
+    Real err;
+    const auto report = ml.rail_receptance(0.0, c, &xi, 1, &w, &err, o);
+    CHECK(g->singular_requests == 0);
+    CHECK(std::isfinite(w.real()) && std::isfinite(w.imag()));
+    CHECK(report.converged);
+    // With the log correction the rule is O(h^2 log h) (O(h) without, which needed 128 times
+    // more points for the same 1e-4); its error is inside the estimate |w_h - w_2h|.
+    CHECK(std::abs(w - ref) <= err);
+    CHECK_NEAR(w, ref, 1e-4);
+  }
+}
+
+TEST(fft_line_equals_direct_sums_on_its_grid) {
+  // The FFT's phase bookkeeping (offset grid, centred indices) against the plain sums on the
+  // same rule; the jump correction included. 1e-12 of the largest value: FFT rounding.
+  const MovingLoad ml(on_winkler(ballasted(), 1e8, 1e5));
+  const Real Omega = 2 * pi * 20.0, c = 30.0;
+  IntegrationOptions o;
+  o.grid = WavenumberGrid{0.02, 4096};
+  const ResponseLine line = ml.rail_line(Omega, c, 15.0, 0.5, o);
+  std::vector<Complex> w(line.xi.size());
+  ml.rail_receptance(Omega, c, line.xi.data(), line.xi.size(), w.data(), nullptr, o);
+  Real top = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    top = std::max(top, std::abs(w[i]));
+    worst = std::max(worst, std::abs(w[i] - line.values[i]));
+  }
+  CHECK(line.xi.size() > 50);
+  CHECK(worst <= 1e-12 * top);
+}
+
+TEST(jump_correction_raises_the_order) {
+  // Hysteretic track, c > 0: the integrand jumps at beta = Omega/c. With the boundary there and
+  // the Euler-Maclaurin correction the step error falls like h^4: halving h divides it by ~16
+  // (asserted > 8, allowing for the next term), where the uncorrected rule would give 4.
+  const MovingLoad ml(on_winkler(ballasted(), 1e8, 1e5));
+  const Real Omega = 2 * pi * 5.0, c = 30.0, xi = 0.0;
+  auto value = [&](Real step, std::size_t size) {
+    IntegrationOptions o;
+    o.grid = WavenumberGrid{step, size};
+    Complex w;
+    ml.rail_receptance(Omega, c, &xi, 1, &w, nullptr, o);
+    return w;
+  };
+  const Real h = 0.08;
+  const std::size_t n = 8192;  // range 328 rad/m: truncation ~1e-9 of w
+  const Complex w1 = value(h, n), w2 = value(h / 2, 2 * n), w3 = value(h / 4, 4 * n), w4 = value(h / 8, 8 * n);
+  const Real ratio = std::abs(w1 - w2) / std::abs(w2 - w3);
+  CHECK(ratio > 8.0);
+  CHECK(std::abs(w3 - w4) < std::abs(w2 - w3));
+}
+
+TEST(bad_load_input_throws) {
+  const MovingLoad ml(on_winkler(ballasted(), 1e8, 1e5));
+  const Real xi = 0.0, bad = std::nan("");
+  Complex w;
+  CHECK_THROWS(ml.rail_receptance(-1.0, 10.0, &xi, 1, &w, nullptr));
+  CHECK_THROWS(ml.rail_receptance(1.0, -10.0, &xi, 1, &w, nullptr));
+  CHECK_THROWS(ml.rail_receptance(1.0, 10.0, &bad, 1, &w, nullptr));
+  CHECK_THROWS(ml.ground_receptance(1.0, 10.0, 2.0, &xi, 1, &w, nullptr));  // Winkler: y != 0
+  IntegrationOptions o;
+  o.grid = WavenumberGrid{0.1, 100};  // not a power of two
+  CHECK_THROWS(ml.rail_receptance(1.0, 10.0, &xi, 1, &w, nullptr, o));
+}
