@@ -97,3 +97,37 @@ def layered_compliance(kappa, omega, layers, halfspace) -> complex:
             K21, K22 = K[2:4, 0:2], K[2:4, 2:4]
             below = K11 if below is None else K11 - K12 * mp.inverse(K22 + below) * K21
         return complex(mp.inverse(below)[1, 1])
+
+
+def fryba_moving_constant_load(xi, speed, bending_stiffness, mass, stiffness, damping):
+    """Deflection [m/N] of an infinite Euler beam on a viscously damped Winkler bed under a unit
+    constant load moving at ``speed``, in the moving frame xi = x - c t (Fryba, "Vibration of
+    solids and structures under moving loads", 1972/1999, Ch. 9: the same solution in
+    dimensionless form).
+
+    EI w'''' + m w.. + c_d w. + k w = delta(x - c t). In the moving frame the transform gives
+    P(beta) w~ = 1 with P = EI beta^4 - m c^2 beta^2 - i c_d c beta + k, and
+    w(xi) = (1/2pi) int exp(i beta xi) / P d beta closes by residues: xi >= 0 over the roots in
+    the upper half-plane, i sum exp(i r xi)/P'(r); xi < 0 the lower, -i sum. Roots by numpy
+    (companion matrix) in double precision: ~1e-14 relative.
+    """
+    import numpy as np
+
+    EI, m, k, cd, c = bending_stiffness, mass, stiffness, damping, speed
+    coefficients = [EI, 0.0, -m * c * c, -1j * cd * c, k]
+    roots = np.roots(coefficients)
+    dP = 4 * EI * roots**3 - 2 * m * c * c * roots - 1j * cd * c
+    xi = np.atleast_1d(np.asarray(xi, dtype=float))
+    out = np.zeros(xi.shape, dtype=complex)
+    for r, d in zip(roots, dP):
+        upper = r.imag > 0
+        term = np.exp(1j * r * xi) / d
+        out += np.where(xi >= 0, 1j * term * upper, -1j * term * (not upper))
+    return out
+
+
+def winkler_beam_static_deflection(bending_stiffness, stiffness):
+    """Static deflection [m/N] under a unit point load on an infinite beam on a Winkler bed:
+    w(0) = lambda / (2 k), lambda = (k / 4 EI)^(1/4) (Hetenyi 1946)."""
+    lam = (stiffness / (4.0 * bending_stiffness)) ** 0.25
+    return lam / (2.0 * stiffness)

@@ -466,15 +466,15 @@ class MovingLoad {
       throw std::invalid_argument("grid step [rad/m] must be > 0 and grid size a power of two >= 16");
   }
 
-  // The jump correction needs a jump (hysteretic damping, c > 0) away from beta = 0. At Omega = 0
-  // the jump is at beta = 0, where over a half-space the integrand is also log-singular and no
-  // one-sided derivative exists; there the log correction applies (if the ground is singular),
-  // and the jump in the regular part costs the midpoint rule only O(h^2) at a cell boundary.
+  // The jump correction needs a jump (hysteretic damping, c > 0) with one-sided derivatives. At
+  // Omega = 0 the jump is at beta = 0, and over a ground without static settlement the
+  // integrand is log-singular there too: no one-sided derivative exists, the log correction
+  // applies instead, and the jump in the regular part leaves O(h^2) (measured by the estimate).
   detail::Features features(Real Omega, Real speed) const {
     detail::Features f;
     f.beta_jump = speed > 0.0 ? Omega / speed : 0.0;
-    f.jump = hysteretic_ && speed > 0.0 && Omega > 0.0;
     f.log_singular = log_singular_ && Omega == 0.0;
+    f.jump = hysteretic_ && speed > 0.0 && !f.log_singular;
     return f;
   }
 

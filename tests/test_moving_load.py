@@ -1,0 +1,259 @@
+"""Moving harmonic loads on a track on a Winkler bed: Fryba's closed form, the stationary
+limit, symmetry, the c -> 0 limits, grid convergence against the stated error estimate, the
+receptance matrix at the wheel-rail contacts and input validation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+import railvib as rv
+import railvib.track_ground as track_ground
+from analytical_solutions import fryba_moving_constant_load, winkler_beam_static_deflection
+
+TWO_PI = 2 * math.pi
+
+# Fryba's case: a beam on a Winkler bed, 5% of critical viscous damping.
+EI, MASS, K_BED = 6.4e6, 60.0, 1e8
+CRITICAL = (4 * K_BED * EI / MASS**2) ** 0.25
+
+
+def beam_on_bed(zeta=0.05, loss_factor=0.0):
+    damping = 2 * zeta * math.sqrt(K_BED * MASS)
+    track = rv.TrackStack([rv.Beam(EI, MASS, loss_factor)], contact_width=1.0)
+    return rv.TrackGround(track, rv.WinklerFoundation(K_BED, damping)), damping
+
+
+def lighter_on_winkler(elastic=False):
+    """Table 3 track on a Winkler bed (k = 1e8 N/m^2, light viscous damping 2e5 N s/m^2);
+    elastic=True sets every loss factor of the track to zero (viscous damping only)."""
+    t = rv.presets.track("sheng2004_lighter")
+    if elastic:
+        from dataclasses import replace
+        t = replace(t, rail_loss_factor=0.0, pad_loss_factor=0.0, ballast_loss_factor=0.0)
+    return rv.TrackGround(t, rv.WinklerFoundation(1e8, 2e5))
+
+
+@pytest.mark.parametrize("ratio", [0.5, 0.9])
+def test_fryba_deflection(ratio):
+    # The issue asks 1e-4 relative; the engine at tolerance 1e-6 gives ~1e-8. The actual error is
+    # also inside the returned estimate.
+    tg, damping = beam_on_bed()
+    c = ratio * CRITICAL
+    x = np.array([0.0, 0.5, -0.5, 1.5, -1.5, 4.0, -4.0])
+    result = tg.rail_receptance(0.0, c, x, full_output=True)
+    ref = fryba_moving_constant_load(x, c, EI, MASS, K_BED, damping)
+    scale = abs(ref[0])
+    assert np.all(np.abs(result.values - ref) <= 1e-4 * scale)
+    assert np.all(np.abs(result.values - ref) <= result.error_estimate)
+    assert result.converged
+
+
+def test_fryba_critical_speed():
+    # With 1% damping the deflection under the load peaks at the critical speed
+    # (4 k EI / m^2)^(1/4) within the damping shift (closed form: 0.9959 c_cr); the engine finds
+    # the same speed on a 0.5% grid, and matches the closed form there to 1e-4.
+    tg, damping = beam_on_bed(zeta=0.01)
+    speeds = CRITICAL * np.arange(0.97, 1.03 + 1e-9, 0.005)
+    w0 = np.array([tg.rail_receptance(0.0, c, 0.0) for c in speeds])
+    ref = np.array([fryba_moving_constant_load(0.0, c, EI, MASS, K_BED, damping)[0] for c in speeds])
+    assert np.all(np.abs(w0 - ref) <= 1e-4 * np.abs(ref))
+    peak = speeds[np.argmax(np.abs(w0))]
+    assert abs(peak / CRITICAL - 1) <= 0.005 + 1e-12
+    assert np.argmax(np.abs(w0)) == np.argmax(np.abs(ref))
+    # Undamped: the quartic EI b^4 - m c^2 b^2 + k has a double real root exactly at c_cr.
+    assert (MASS * CRITICAL**2) ** 2 == pytest.approx(4 * EI * K_BED, rel=1e-14)
+
+
+def test_static_deflection_at_zero_frequency_and_low_speed():
+    # f = 0 at a low speed (0.01 m/s, beam and bed viscous only): Hetenyi's static deflection.
+    # The difference is O(c) from the dashpot, ~1e-6 here; 1e-5 allows for it.
+    tg, _ = beam_on_bed()
+    w = tg.rail_receptance(0.0, 0.01, 0.0)
+    assert w == pytest.approx(winkler_beam_static_deflection(EI, K_BED), rel=1e-5)
+    # And at c = 0 exactly, to the integration tolerance (1e-6, estimate conservative).
+    assert tg.rail_receptance(0.0, 0.0, 0.0).real == pytest.approx(winkler_beam_static_deflection(EI, K_BED),
+                                                                   rel=1e-6)
+
+
+def _stationary(tg, frequency, x, what):
+    """A stationary harmonic load computed directly: (1/pi) int_0^inf cos(beta x) F(beta) d beta
+    with F = 1/K_R (rail) or U = T_G / k_G (ground on the Winkler bed), F even in beta at c = 0;
+    scipy's QUADPACK (QAWO for x != 0) to 1e-10 on [0, 20] and [20, 2000] rad/m (the track's
+    waves lie below 20 rad/m), beyond which |F| < 1/(EI beta^4) leaves < 1e-10 of w."""
+    k_bed, damping = tg.ground.stiffness, tg.ground.damping
+    omega = TWO_PI * frequency
+
+    def F(beta):
+        K_R, T_G = tg.rail_stiffness(beta, frequency)
+        return 1 / K_R if what == "rail" else T_G / (k_bed + 1j * omega * damping)
+
+    out = []
+    for xi in np.atleast_1d(x):
+        parts = []
+        for part in (lambda b: F(b).real, lambda b: F(b).imag):
+            v = 0.0
+            for a, b in ((0.0, 20.0), (20.0, 2000.0)):
+                if xi == 0:
+                    v += quad(part, a, b, limit=2000, epsabs=0, epsrel=1e-10)[0]
+                else:
+                    v += quad(part, a, b, weight="cos", wvar=abs(xi), limit=2000, epsabs=0, epsrel=1e-10)[0]
+            parts.append(v)
+        out.append((parts[0] + 1j * parts[1]) / math.pi)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("frequency", [0.0, 20.0, 63.0])
+def test_zero_speed_is_the_stationary_load_and_symmetric(frequency):
+    tg = lighter_on_winkler()
+    x = np.array([0.0, 1.0, 3.0, 7.0])
+    for what, call in (("rail", lambda xs: tg.rail_receptance(frequency, 0.0, xs, full_output=True)),
+                       ("ground", lambda xs: tg.ground_receptance(frequency, 0.0, xs, 0.0, full_output=True))):
+        ahead, behind = call(x), call(-x)
+        # Symmetric in xi: the c = 0 rule is symmetric about beta = 0 and F is even, so equal to
+        # rounding (1e-12 of the largest value).
+        scale = np.abs(ahead.values).max()
+        assert np.all(np.abs(ahead.values - behind.values) <= 1e-12 * scale)
+        ref = _stationary(tg, frequency, x, what)
+        # 1e-6: the integration tolerance, relative to the response under the load.
+        assert np.all(np.abs(ahead.values - ref) <= 1e-6 * scale)
+        assert np.all(np.abs(ahead.values - ref) <= ahead.error_estimate + 1e-12 * scale)
+
+
+def test_moving_load_is_not_symmetric():
+    tg = lighter_on_winkler()
+    x = np.array([1.0, 3.0])
+    for call in (lambda xs: tg.rail_receptance(20.0, 40.0, xs), lambda xs: tg.ground_receptance(20.0, 40.0, xs, 0.0)):
+        ahead, behind, under = call(x), call(-x), call(0.0)
+        assert np.all(np.abs(ahead - behind) > 1e-2 * abs(under))
+
+
+@pytest.mark.parametrize("frequency", [0.0, 20.0])
+def test_slow_load_tends_to_the_stationary_one_with_viscous_damping(frequency):
+    # Track without loss factors on a viscous bed: |w(c) - w(0)| = O(c). The differences at
+    # c = 1, 0.1, 0.01 m/s fall by ~10 each (asserted > 5), to < 1e-4 of w(0) at 0.01 m/s.
+    tg = lighter_on_winkler(elastic=True)
+    x = np.array([0.0, 2.0, -2.0])
+    still = tg.rail_receptance(frequency, 0.0, x)
+    diffs = [np.abs(tg.rail_receptance(frequency, c, x) - still).max() for c in (1.0, 0.1, 0.01)]
+    assert diffs[0] / diffs[1] > 5 and diffs[1] / diffs[2] > 5
+    assert diffs[2] < 1e-4 * abs(still[0])
+
+
+def test_slow_constant_load_with_hysteretic_damping_keeps_its_lag():
+    # DESIGN.md 5: at f = 0 every wavenumber sees omega = -beta c, sgn omega = -sgn beta for any
+    # c > 0, so the loss factors act as c -> 0+ but not at c = 0 (real moduli). Two small speeds
+    # agree with each other (to 1e-4: the O(c) inertia and dashpot terms), not with c = 0.
+    tg = lighter_on_winkler()
+    x = np.array([0.0, 1.0, -1.0])
+    slow, slower, still = (tg.rail_receptance(0.0, c, x) for c in (0.01, 0.001, 0.0))
+    assert np.all(np.abs(slow - slower) <= 1e-4 * abs(slower[0]))
+    assert np.abs(slower - still).max() > 1e-2 * abs(still[0])
+    # The lag is physical: the load leads, the response behind the load is larger.
+    assert abs(slower[2]) > abs(slower[1])
+
+
+CONVERGENCE_CASES = [(0.0, 0.0), (0.0, 40.0), (5.0, 30.0), (20.0, 0.0), (20.0, 60.0), (80.0, 60.0)]
+
+
+@pytest.mark.parametrize("frequency,speed", CONVERGENCE_CASES)
+def test_grid_convergence_within_the_error_estimate(frequency, speed):
+    # Halving the wavenumber step and doubling the range (4x the points) changes the result by
+    # less than the returned estimate, at every point, for the rail and the ground.
+    tg = lighter_on_winkler()
+    x = np.array([0.0, 1.3, -2.6, 8.0, -16.0])
+    for call in (lambda **kw: tg.rail_receptance(frequency, speed, x, full_output=True, **kw),
+                 lambda **kw: tg.ground_receptance(frequency, speed, x, 0.0, full_output=True, **kw)):
+        auto = call()
+        assert auto.converged
+        finer = call(grid=rv.WavenumberGrid(auto.wavenumber_step / 2, auto.grid_size * 4))
+        assert np.all(np.abs(finer.values - auto.values) <= auto.error_estimate)
+        # The estimate is meaningful: below the tolerance asked for, relative to w(0).
+        assert auto.error_estimate.max() <= 1e-6 * abs(auto.values[0])
+
+
+MK3_CONTACTS = np.array([8.0 + 1.3, 8.0 - 1.3, -8.0 + 1.3, -8.0 - 1.3])  # Table 5: 2 x 8 m, 2 x 1.3 m
+
+
+def test_receptance_matrix_at_the_contacts():
+    tg = lighter_on_winkler()
+    S = tg.rail_receptance_matrix(20.0, 40.0, MK3_CONTACTS)
+    assert S.shape == (4, 4)
+    # sigma_jk = w_R(a_j - a_k) (Eq. 12-13), one diagonal value w_R(0). The grid adapts to the
+    # points asked for, so single-point values agree to the tolerance (1e-6 of w(0)), not bits.
+    assert np.all(np.diag(S) == S[0, 0])
+    for j in range(4):
+        for k in range(4):
+            single = tg.rail_receptance(20.0, 40.0, MK3_CONTACTS[j] - MK3_CONTACTS[k])
+            assert abs(S[j, k] - single) <= 1e-6 * abs(S[0, 0])
+    # Non-symmetric when c > 0 (Eq. 15 remark): the wave field trails the load.
+    assert np.abs(S - S.T).max() > 1e-2 * np.abs(S[0, 1])
+    # Symmetric at c = 0 to rounding.
+    S0 = tg.rail_receptance_matrix(20.0, 0.0, MK3_CONTACTS)
+    assert np.abs(S0 - S0.T).max() <= 1e-12 * np.abs(S0).max()
+    # Several frequencies at once: a leading axis.
+    many = tg.rail_receptance_matrix([5.0, 20.0], 40.0, MK3_CONTACTS)
+    assert many.shape == (2, 4, 4) and np.array_equal(many[1], S)
+
+
+def test_line_equals_points_on_the_same_grid():
+    # The FFT line and the direct sums are the same rule; 1e-10 of the largest value: FFT rounding.
+    tg = lighter_on_winkler()
+    line = tg.rail_receptance_line(20.0, 40.0, half_length=10.0)
+    assert line.converged and np.abs(line.x).max() <= 10.0 and np.any(line.x == 0.0)
+    pick = line.x[::40]
+    points = tg.rail_receptance(20.0, 40.0, pick, grid=rv.WavenumberGrid(line.wavenumber_step, line.grid_size))
+    assert np.all(np.abs(points - line.values[::40]) <= 1e-10 * np.abs(line.values).max())
+    ground = tg.ground_receptance_line(20.0, 40.0, half_length=10.0, y=0.0)
+    assert ground.values.shape == ground.x.shape and ground.converged
+
+
+def test_shapes_and_frequency_axis():
+    tg = lighter_on_winkler()
+    x = np.array([[0.0, 1.0], [2.0, 3.0]])
+    assert tg.rail_receptance(10.0, 20.0, x).shape == (2, 2)
+    assert tg.rail_receptance([10.0, 20.0, 30.0], 20.0, x).shape == (3, 2, 2)
+    assert np.ndim(tg.rail_receptance(10.0, 20.0, 0.0)) == 0
+    both = tg.ground_receptance([10.0, 20.0], 20.0, [0.0, 1.0], 0.0)
+    assert both.shape == (2, 2)
+    assert both[1, 1] == tg.ground_receptance(20.0, 20.0, 1.0, 0.0)
+
+
+def test_bad_input_names_the_parameter():
+    tg = lighter_on_winkler()
+    with pytest.raises(ValueError, match="speed"):
+        tg.rail_receptance(10.0, -1.0, 0.0)
+    with pytest.raises(ValueError, match="frequency"):
+        tg.rail_receptance(-1.0, 10.0, 0.0)
+    with pytest.raises(ValueError, match="frequency"):
+        tg.rail_receptance([5.0, float("nan")], 10.0, 0.0)
+    with pytest.raises(ValueError, match="x"):
+        tg.rail_receptance(5.0, 10.0, [0.0, float("inf")])
+    with pytest.raises(ValueError, match="speed"):
+        tg.ground_receptance(5.0, float("nan"), 0.0, 0.0)
+    with pytest.raises(ValueError, match="positions"):
+        tg.rail_receptance_matrix(5.0, 10.0, [0.0, float("nan")])
+    with pytest.raises(ValueError, match="y"):
+        tg.ground_receptance(5.0, 10.0, 0.0, 3.0)  # a Winkler bed has no response off the track
+    with pytest.raises(ValueError, match="grid size"):
+        tg.rail_receptance(5.0, 10.0, 0.0, grid=rv.WavenumberGrid(0.01, 1000))
+    with pytest.raises(ValueError, match="tolerance"):
+        tg.rail_receptance(5.0, 10.0, 0.0, tolerance=0.0)
+    with pytest.raises(ValueError, match="half_length"):
+        tg.rail_receptance_line(5.0, 10.0, half_length=0.0)
+
+
+def test_layered_ground_is_not_yet_under_a_track():
+    with pytest.raises(NotImplementedError, match="LayeredGroundUnderTrack"):
+        rv.TrackGround(rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004"))
+
+
+def test_unconverged_grid_warns(monkeypatch):
+    monkeypatch.setattr(track_ground, "MAX_GRID_SIZE", 64)
+    tg = lighter_on_winkler()
+    with pytest.warns(rv.ConvergenceWarning):
+        result = tg.rail_receptance(20.0, 40.0, 0.0, full_output=True)
+    assert not result.converged
