@@ -200,7 +200,7 @@ TEST(fft_line_equals_direct_sums_on_its_grid) {
   const Real Omega = 2 * pi * 20.0, c = 30.0;
   IntegrationOptions o;
   o.grid = WavenumberGrid{0.02, 4096};
-  const ResponseLine line = ml.rail_line(Omega, c, 15.0, 0.5, o);
+  const ResponseLine line = ml.rail_line(Omega, c, 15.0, 0.5, o);  // tail model and jump correction included
   std::vector<Complex> w(line.xi.size());
   ml.rail_receptance(Omega, c, line.xi.data(), line.xi.size(), w.data(), nullptr, o);
   Real top = 0.0, worst = 0.0;
@@ -231,6 +231,31 @@ TEST(jump_correction_raises_the_order) {
   const Real ratio = std::abs(w1 - w2) / std::abs(w2 - w3);
   CHECK(ratio > 8.0);
   CHECK(std::abs(w3 - w4) < std::abs(w2 - w3));
+}
+
+TEST(power_law_tail_integral) {
+  // J(p, v) = int_1^inf t^-p exp(i v t) dt, the modelled tail beyond the range, on all four
+  // branches and both sides of their switches (|v| = 4, 40), against composite Simpson on
+  // [1, T] (T >= 40/|v|, 2e5 panels) plus the two-term integration-by-parts remainder from T,
+  // exp(i v T)(i/v) T^-p (1 + p/(i v T)), whose error p(p+1)/(vT)^2 T^-p/|v| is < 1e-6 of J.
+  // 2e-6: the branch accuracy (Gauss-Laguerre at |v| = 4 and p = 5.5 is the worst, ~3e-7).
+  for (Real p : {1.8, 4.0, 5.5})
+    for (Real v : {0.0, 0.3, -0.3, 3.9, -3.9, 4.1, 12.0, -39.0, 41.0, -200.0}) {
+      Complex ref;
+      if (v == 0.0) {
+        ref = 1.0 / (p - 1.0);
+      } else {
+        const Real T = std::max(50.0, 40.0 / std::abs(v));
+        const int panels = 200000;
+        const Real dt = (T - 1.0) / panels;
+        auto f = [&](Real t) { return std::pow(t, -p) * std::polar(1.0, v * t); };
+        Complex sum = f(1.0) + f(T);
+        for (int k = 1; k < panels; ++k) sum += (k % 2 ? 4.0 : 2.0) * f(1.0 + k * dt);
+        ref = sum * dt / 3.0 + std::polar(1.0, v * T) * Complex(0.0, 1.0 / v) * std::pow(T, -p) *
+                                    (1.0 + p / Complex(0.0, v * T));
+      }
+      CHECK_NEAR(moving_load::detail::power_tail(p, v), ref, 2e-6);
+    }
 }
 
 TEST(bad_load_input_throws) {

@@ -236,9 +236,178 @@ inline Complex log_correction(const Rule& r) {
   return -(r.step / (2.0 * pi)) * (0.5 * std::log(2.0)) * (a_plus + a_minus);
 }
 
-/// The rule's result at n points: (h/2pi) times the running sums (brought up to date) plus the
-/// jump correction.
-inline void point_values(Rule& r, const Real* xi, std::size_t n, Complex* out) {
+/// 24-node Gauss-Laguerre (weight exp(-t) on [0, inf)) and Gauss-Legendre ([-1, 1]) rules, by
+/// Newton's iteration on the three-term recurrences (the Numerical Recipes starting guesses),
+/// computed once. (No Eigen eigensolver: its headers warn under -Wall.)
+struct GaussRule {
+  std::vector<Real> x, w;
+};
+
+inline GaussRule make_gauss_legendre() {
+  constexpr int n = 24;
+  GaussRule g;
+  for (int i = 1; i <= n; ++i) {
+    Real x = std::cos(pi * (i - 0.25) / (n + 0.5)), pp = 1.0;
+    for (int it = 0; it < 100; ++it) {
+      Real p1 = 1.0, p2 = 0.0;
+      for (int j = 1; j <= n; ++j) {
+        const Real p3 = p2;
+        p2 = p1;
+        p1 = ((2.0 * j - 1.0) * x * p2 - (j - 1.0) * p3) / j;
+      }
+      pp = n * (x * p1 - p2) / (x * x - 1.0);
+      const Real dx = p1 / pp;
+      x -= dx;
+      if (std::abs(dx) < 1e-15) break;
+    }
+    g.x.push_back(x);
+    g.w.push_back(2.0 / ((1.0 - x * x) * pp * pp));
+  }
+  return g;
+}
+
+inline GaussRule make_gauss_laguerre() {
+  constexpr int n = 24;
+  GaussRule g;
+  Real z = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (i == 0) z = 3.0 / (1.0 + 2.4 * n);
+    else if (i == 1) z += 15.0 / (1.0 + 2.5 * n);
+    else {
+      const Real ai = i - 1.0;
+      z += (1.0 + 2.55 * ai) / (1.9 * ai) * (z - g.x[i - 2]);
+    }
+    Real pp = 1.0, p2 = 0.0;
+    for (int it = 0; it < 100; ++it) {
+      Real p1 = 1.0;
+      p2 = 0.0;
+      for (int j = 0; j < n; ++j) {
+        const Real p3 = p2;
+        p2 = p1;
+        p1 = ((2.0 * j + 1.0 - z) * p2 - j * p3) / (j + 1.0);
+      }
+      pp = (n * p1 - n * p2) / z;
+      const Real dz = p1 / pp;
+      z -= dz;
+      if (std::abs(dz) < 1e-15 * std::max(1.0, z)) break;
+    }
+    g.x.push_back(z);
+    g.w.push_back(-1.0 / (pp * n * p2));
+  }
+  return g;
+}
+
+inline const GaussRule& gauss_laguerre() {
+  static const GaussRule g = make_gauss_laguerre();
+  return g;
+}
+inline const GaussRule& gauss_legendre() {
+  static const GaussRule g = make_gauss_legendre();
+  return g;
+}
+
+/// J(p, v) = int_1^inf t^-p exp(i v t) dt for p > 1, v real: the tail of a power law.
+/// - v = 0: 1/(p - 1).
+/// - |v| >= 40: integration by parts, J = (i/v) exp(i v) sum_k (p)_k / (i v)^k, 12 terms
+///   (asymptotic; the first omitted term is < 1e-8 of the sum for p < 6).
+/// - 4 <= |v| < 40: the path t = 1 + i sgn(v) tau/|v| into the half-plane where exp(i v t)
+///   decays: J = (i sgn v / |v|) exp(i v) int_0^inf (1 + i sgn(v) tau/|v|)^-p exp(-tau) d tau,
+///   24-node Gauss-Laguerre (the integrand's branch point is |v| >= 4 away: ~1e-7 or better).
+/// - |v| < 4: int_1^T on t = exp(s) by 24-node Gauss-Legendre (at most 4 rad of phase), with
+///   T = 4/|v|, plus T^(1-p) J(p, 4 sgn v).
+/// The tails it models are ~1e-3 of the response, so these accuracies are ample.
+inline Complex power_tail(Real p, Real v) {
+  if (v == 0.0) return 1.0 / (p - 1.0);
+  const Real a = std::abs(v), sgn = v > 0.0 ? 1.0 : -1.0;
+  if (a >= 40.0) {
+    Complex sum = 0.0, term = 1.0;
+    for (int k = 0; k < 12; ++k) {
+      sum += term;
+      term *= (p + k) / Complex(0.0, v);
+    }
+    return Complex(0.0, 1.0 / v) * std::polar(1.0, v) * sum;
+  }
+  if (a >= 4.0) {
+    const GaussRule& g = gauss_laguerre();
+    Complex sum = 0.0;
+    for (std::size_t k = 0; k < g.x.size(); ++k) sum += g.w[k] * std::pow(Complex(1.0, sgn * g.x[k] / a), -p);
+    return Complex(0.0, sgn / a) * std::polar(1.0, v) * sum;
+  }
+  const Real T = 4.0 / a, half = 0.5 * std::log(T);
+  const GaussRule& g = gauss_legendre();
+  Complex near = 0.0;
+  for (std::size_t k = 0; k < g.x.size(); ++k) {
+    const Real t = std::exp(half * (1.0 + g.x[k]));
+    near += g.w[k] * std::pow(t, 1.0 - p) * std::polar(1.0, v * t);
+  }
+  return half * near + std::pow(T, 1.0 - p) * power_tail(p, 4.0 * sgn);
+}
+
+/// The integrand beyond the range, modelled on each side as the power law through the last
+/// sample, F(beta) = F_e (|beta|/|beta_e|)^-p, with p read off the last octave (|beta_e|/2 to
+/// |beta_e|). Its integral from the outer cell edge to infinity is added to the rule; the same
+/// with p read off the octave before estimates the model's error.
+struct TailFit {
+  struct Side {
+    Complex amplitude;  ///< F at the last sample
+    Real reference;     ///< |beta| of the last sample
+    Real edge;          ///< |beta| of the outer cell boundary
+    Real p_last, p_prev;
+    Real mismatch;      ///< |F(B/2) / model(B/2) - 1|: the phase drift the model ignores
+    Real direction;     ///< +1 right, -1 left: exp(i beta xi) = exp(i direction |beta| xi)
+    bool past_jump;     ///< the jump lies beyond the range on this side: the model's phase is off there
+  } side[2];
+  bool decaying = true;  ///< both exponents > 1.5 on both sides (power-law regime)
+};
+
+inline TailFit fit_tail(const Rule& r, const Features& f) {
+  TailFit t;
+  const std::size_t n = r.size;
+  const std::size_t idx[2][3] = {{0, n / 4, 3 * n / 8}, {n - 1, 3 * n / 4, 5 * n / 8}};  // end, B/2, B/4
+  for (int s = 0; s < 2; ++s) {
+    auto& side = t.side[s];
+    const Real b0 = std::abs(r.beta(idx[s][0])), b1 = std::abs(r.beta(idx[s][1])), b2 = std::abs(r.beta(idx[s][2]));
+    const Real f0 = std::abs(r.samples[idx[s][0]]), f1 = std::abs(r.samples[idx[s][1]]),
+               f2 = std::abs(r.samples[idx[s][2]]);
+    side.amplitude = r.samples[idx[s][0]];
+    side.reference = b0;
+    side.edge = b0 + 0.5 * r.step;
+    side.direction = s == 0 ? -1.0 : 1.0;
+    side.p_last = f0 > 0.0 ? std::log(f1 / f0) / std::log(b0 / b1) : 2.0;
+    side.p_prev = f1 > 0.0 ? std::log(f2 / f1) / std::log(b1 / b2) : 2.0;
+    if (!(side.p_last > 1.5 && side.p_prev > 1.5)) t.decaying = false;
+    side.mismatch = f0 > 0.0 ? std::abs(r.samples[idx[s][1]] / (side.amplitude * std::pow(b1 / b0, -side.p_last)) - 1.0) : 0.0;
+    side.past_jump = f.jump && (s == 0 ? f.beta_jump < r.beta(0) : f.beta_jump > r.beta(n - 1));
+  }
+  return t;
+}
+
+/// (1/2pi) int over one side's tail of F_e (|beta|/|beta_e|)^-p exp(i beta xi).
+inline Complex side_tail(const TailFit::Side& s, Real p, Real xi) {
+  return s.amplitude * std::pow(s.reference / s.edge, p) * s.edge * power_tail(p, s.direction * s.edge * xi) / (2.0 * pi);
+}
+
+/// The modelled tail at xi, and its error estimate: twice the change with the exponent of the
+/// octave before (the two agree as the power law sets in), plus the tail times the model's
+/// mismatch at B/2 (the phase drift it ignores, larger at B/2 than beyond B), plus the whole
+/// tail of a side past the jump, whose phase the model does not know; inf if not decaying.
+inline Complex tail_value(const TailFit& t, Real xi, Real& error) {
+  Complex total = 0.0;
+  error = 0.0;
+  for (const auto& s : t.side) {
+    if (s.amplitude == Complex(0.0)) continue;
+    const Complex last = side_tail(s, std::max(s.p_last, 1.5), xi);
+    total += last;
+    error += 2.0 * std::abs(last - side_tail(s, std::max(s.p_prev, 1.5), xi)) +
+             std::abs(last) * (s.mismatch + (s.past_jump ? 1.0 : 0.0));
+  }
+  if (!t.decaying) error = std::numeric_limits<Real>::infinity();
+  return total;
+}
+
+/// The rule's result at n points: (h/2pi) times the running sums (brought up to date), the jump
+/// and log corrections, and the modelled tail; range_error[i] the tail's error estimate.
+inline void point_values(Rule& r, const TailFit& tail, const Real* xi, std::size_t n, Complex* out, Real* range_error) {
   if (r.sums.size() != n) {
     r.sums.assign(n, Complex(0.0));
     r.pending = {{0, r.size}};
@@ -248,7 +417,7 @@ inline void point_values(Rule& r, const Real* xi, std::size_t n, Complex* out) {
   const Real w = r.step / (2.0 * pi);
   const Complex singular = r.singular >= 0 ? log_correction(r) : Complex(0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    out[i] = w * r.sums[i] + singular;
+    out[i] = w * r.sums[i] + singular + tail_value(tail, xi[i], range_error[i]);
     if (r.jump >= 0) out[i] += jump_correction(r, [&](std::ptrdiff_t j) { return std::polar(1.0, r.beta(static_cast<std::size_t>(j)) * xi[i]); });
   }
 }
@@ -259,11 +428,13 @@ inline void point_values(Rule& r, const Real* xi, std::size_t n, Complex* out) {
 ///   w_m = (h/2pi) exp(i o xi_m) (-1)^m exp(i pi (m - N/2)/N) sum_j (-1)^j F_j exp(i 2pi j m/N),
 /// the last sum being Eigen's unscaled inverse transform (kissfft; N a power of two >= 16:
 /// fast, and clear of its N = 1 crash). The pointer overload: the MatrixBase one rejects Ref.
-inline void fft_line(const Rule& r, Eigen::FFT<Real>& fft, std::vector<Complex>& out) {
+inline void fft_line(const Rule& r, const TailFit& tail, Eigen::FFT<Real>& fft, std::vector<Complex>& out,
+                     std::vector<Real>& range_error) {
   const std::size_t n = r.size;
   std::vector<Complex> in(n);
   for (std::size_t j = 0; j < n; ++j) in[j] = (j & 1) ? -r.samples[j] : r.samples[j];
   out.resize(n);
+  range_error.resize(n);
   fft.SetFlag(Eigen::FFT<Real>::Unscaled);
   fft.inv(out.data(), in.data(), static_cast<Eigen::Index>(n));
   const Real dxi = 2.0 * pi / (static_cast<Real>(n) * r.step);
@@ -273,7 +444,7 @@ inline void fft_line(const Rule& r, Eigen::FFT<Real>& fft, std::vector<Complex>&
     const Real centred = static_cast<Real>(m) - 0.5 * static_cast<Real>(n);
     const Real xi = centred * dxi;
     out[m] *= ((m & 1) ? -w : w) * std::polar(1.0, r.offset * xi + pi * centred / static_cast<Real>(n));
-    out[m] += singular;
+    out[m] += singular + tail_value(tail, xi, range_error[m]);
     if (r.jump >= 0) {
       // The six phases exp(i beta_k xi) = exp(i beta_jump xi) exp(i (k - jump + 1/2) h xi).
       const Real beta_jump = r.beta(static_cast<std::size_t>(r.jump)) - 0.5 * r.step;
@@ -286,32 +457,11 @@ inline void fft_line(const Rule& r, Eigen::FFT<Real>& fft, std::vector<Complex>&
   }
 }
 
-/// Truncation estimate (1/2pi) int_{|beta|>B} |F|, from |F| ~ |beta|^-p over the last octave.
-/// The factor 2 covers the uncertainty of p read off one octave. Sets `decaying` false if p <=
-/// 1.5 at either end (not yet in the asymptotic decay: the range must grow).
-inline Real tail_estimate(const Rule& r, bool& decaying) {
-  decaying = true;
-  Real total = 0.0;
-  const std::size_t n = r.size;
-  const std::size_t ends[2] = {0, n - 1}, halves[2] = {n / 4, 3 * n / 4};
-  for (int side = 0; side < 2; ++side) {
-    const Real fe = std::abs(r.samples[ends[side]]), fh = std::abs(r.samples[halves[side]]);
-    if (fe == 0.0) continue;
-    const Real be = std::abs(r.beta(ends[side])), bh = std::abs(r.beta(halves[side]));
-    Real p = std::log(fh / fe) / std::log(be / bh);
-    if (!(p > 1.5)) {
-      decaying = false;
-      p = 1.5;
-    }
-    total += 2.0 * fe * be / ((p - 1.0) * 2.0 * pi);
-  }
-  return total;
-}
-
 /// What one evaluation of the rules gives: the response scale and the step error.
 struct Measured {
   Real scale;
   Real step_error;
+  Real range_error;
 };
 
 /// @brief The adaptive loop shared by points and lines. `measure(fine, coarse)` forms the
@@ -324,13 +474,11 @@ IntegrationReport integrate(const Integrand& F, const Features& features, Wavenu
   IntegrationReport report;
   for (;;) {
     const Measured m = measure(fine, coarse);
-    bool decaying = true;
-    const Real tail = tail_estimate(fine, decaying);
     report.grid = WavenumberGrid{fine.step, fine.size};
     report.offset = fine.offset;
     report.scale = m.scale;
     report.step_error = m.step_error;
-    report.range_error = decaying ? tail : std::numeric_limits<Real>::infinity();
+    report.range_error = m.range_error;
     const Real target = 0.5 * options.tolerance * m.scale;
     const bool range_ok = report.range_error <= target, step_ok = m.step_error <= target;
     report.converged = range_ok && step_ok;
@@ -342,11 +490,6 @@ IntegrationReport integrate(const Integrand& F, const Features& features, Wavenu
       coarse = std::move(fine);  // the fine rule at step h is the coarse rule of step h/2
       fine = make_rule(F, 0.5 * coarse.step, 2 * coarse.size, features);
     }
-  }
-  if (std::isinf(report.range_error)) {
-    // Not yet decaying at the largest range allowed: report the power-law floor, not inf.
-    bool decaying = true;
-    report.range_error = tail_estimate(fine, decaying);
   }
   return report;
 }
@@ -362,7 +505,7 @@ inline void check_finite(Real value, const char* name, bool non_negative) {
 struct ResponseLine {
   std::vector<Real> xi;         ///< moving coordinate [m], > 0 ahead of the load
   std::vector<Complex> values;  ///< receptance [m/N]
-  std::vector<Real> errors;     ///< error estimate per point [m/N]
+  std::vector<Real> errors;     ///< error estimate [m/N]: one absolute bound for the whole line
   IntegrationReport report;
 };
 
@@ -413,7 +556,8 @@ class MovingLoad {
 
   /// @brief w_R(xi_i) [m/N] per unit rail load at n points.
   /// @param Omega load angular frequency [rad/s] >= 0; @param speed c [m/s] >= 0
-  /// @param xi moving coordinates [m]; @param values out, n; @param errors out, n (nullable)
+  /// @param xi moving coordinates [m]; @param values out, n; @param errors out, n (nullable): the
+  /// report's error() at every point, an absolute bound [m/N]
   IntegrationReport rail_receptance(Real Omega, Real speed, const Real* xi, std::size_t n, Complex* values, Real* errors,
                                     const IntegrationOptions& options = {}) const {
     return points(rail_integrand(Omega, speed), Omega, speed, xi, n, values, errors, options);
@@ -498,24 +642,27 @@ class MovingLoad {
       distance = std::max(distance, std::abs(xi[i]));
     }
     const WavenumberGrid start = options.grid ? *options.grid : first_grid(Omega, speed, distance, 0.0);
+    const detail::Features feat = features(Omega, speed);
     std::vector<Complex> wf(n + 1), wc(n + 1);
-    std::vector<Real> diff(n + 1);
+    std::vector<Real> range(n + 1), unused(n + 1);
     auto measure = [&](detail::Rule& fine, detail::Rule& coarse) {
-      detail::point_values(fine, at.data(), n + 1, wf.data());
-      detail::point_values(coarse, at.data(), n + 1, wc.data());
-      detail::Measured m{0.0, 0.0};
+      detail::point_values(fine, detail::fit_tail(fine, feat), at.data(), n + 1, wf.data(), range.data());
+      detail::point_values(coarse, detail::fit_tail(coarse, feat), at.data(), n + 1, wc.data(), unused.data());
+      detail::Measured m{0.0, 0.0, 0.0};
       for (std::size_t i = 0; i <= n; ++i) {
-        diff[i] = std::abs(wf[i] - wc[i]);
         m.scale = std::max(m.scale, std::abs(wf[i]));
-        m.step_error = std::max(m.step_error, diff[i]);
+        m.step_error = std::max(m.step_error, std::abs(wf[i] - wc[i]));
+        m.range_error = std::max(m.range_error, range[i]);
       }
       return m;
     };
-    const IntegrationReport report =
-        detail::integrate(F, features(Omega, speed), start, !options.grid, options, measure);
+    const IntegrationReport report = detail::integrate(F, feat, start, !options.grid, options, measure);
+    // One absolute bound for all points: pointwise |w_h - w_2h| can be small by coincidence at
+    // a point far from the load (convergence not yet monotone there), the maximum over the
+    // points (which include the load's own, xi = 0) is not.
     for (std::size_t i = 0; i < n; ++i) {
       values[i] = wf[i + 1];
-      if (errors) errors[i] = diff[i + 1] + report.range_error;
+      if (errors) errors[i] = report.error();
     }
     return report;
   }
@@ -528,33 +675,36 @@ class MovingLoad {
     // Output spacing 2pi/(N h) = pi/B: the range must reach pi/max_spacing.
     const WavenumberGrid start =
         options.grid ? *options.grid : first_grid(Omega, speed, half_length, pi / max_spacing);
+    const detail::Features feat = features(Omega, speed);
     Eigen::FFT<Real> fft;
     std::vector<Complex> lf, lc;
+    std::vector<Real> rf, rc;
     ResponseLine out;
     auto measure = [&](const detail::Rule& fine, const detail::Rule& coarse) {
-      detail::fft_line(fine, fft, lf);
-      detail::fft_line(coarse, fft, lc);
+      detail::fft_line(fine, detail::fit_tail(fine, feat), fft, lf, rf);
+      detail::fft_line(coarse, detail::fit_tail(coarse, feat), fft, lc, rc);
       // Both grids have spacing 2pi/(N h); the coarse one (N/2 points) is the middle half.
       const std::size_t n = fine.size, quarter = n / 4;
       const Real dxi = 2.0 * pi / (static_cast<Real>(n) * fine.step);
       out.xi.clear();
       out.values.clear();
       out.errors.clear();
-      detail::Measured m{0.0, 0.0};
+      detail::Measured m{0.0, 0.0, 0.0};
       for (std::size_t k = quarter; k < n - quarter; ++k) {
         const Real x = (static_cast<Real>(k) - 0.5 * static_cast<Real>(n)) * dxi;
         if (std::abs(x) > half_length) continue;
         const Real d = std::abs(lf[k] - lc[k - quarter]);
         out.xi.push_back(x);
         out.values.push_back(lf[k]);
-        out.errors.push_back(d);
+
         m.scale = std::max(m.scale, std::abs(lf[k]));
         m.step_error = std::max(m.step_error, d);
+        m.range_error = std::max(m.range_error, rf[k]);
       }
       return m;
     };
-    out.report = detail::integrate(F, features(Omega, speed), start, !options.grid, options, measure);
-    for (auto& e : out.errors) e += out.report.range_error;
+    out.report = detail::integrate(F, feat, start, !options.grid, options, measure);
+    out.errors.assign(out.xi.size(), out.report.error());  // one absolute bound, as for points
     return out;
   }
 

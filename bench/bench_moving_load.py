@@ -1,0 +1,230 @@
+"""Benchmark: the moving-load rail receptances at the wheel-rail contacts of a Mk 3 coach.
+
+Two workloads on the lighter ballasted track (Sheng et al. 2004, Table 3) on a Winkler bed:
+
+1. one moving-load line: w_R at every contact offset a_j - a_k of a 4-axle coach (bogie
+   centres 2 x 8 m, wheelbase 2 x 1.3 m, Table 5; 13 distinct offsets), one load frequency,
+   one speed;
+2. the same for 400 load frequencies (1-100 Hz).
+
+railvib's C++ engine is set side by side with a plain numpy implementation, written below, of
+the same steps: the same first grid, the same offset rule with the cell boundary at
+beta = Omega/c, the same fine and coarse rules, jump correction, tail estimate and adaptation,
+the same reuse of samples and sums. Both land on the same grids, and their results agree to
+rounding (printed). Times are the best of several repeats, on whatever else this machine is
+running; absolute figures are printed beside the ratios.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+import railvib as rv
+
+TRACK = rv.presets.track("sheng2004_lighter")
+GROUND = rv.WinklerFoundation(stiffness=1e8, damping=2e5)
+SPEED = 40.0  # m/s
+FREQUENCY = 40.0  # Hz, workload 1
+FREQUENCIES = np.linspace(1.0, 100.0, 400)  # Hz, workload 2
+TOLERANCE = rv.track_ground.DEFAULT_TOLERANCE
+CONTACTS = np.array([8.0 + 1.3, 8.0 - 1.3, -8.0 + 1.3, -8.0 - 1.3])  # leading axle first [m]
+OFFSETS = np.unique(CONTACTS[:, None] - CONTACTS[None, :])
+MAX_SIZE = 1 << 22
+
+
+# ----------------------------------------------------------------------------- plain numpy
+class NumpyMovingLoad:
+    """The engine's algorithm (moving_load_fft.hpp) in numpy, for the rail on a Winkler bed."""
+
+    def __init__(self, track, ground):
+        self.nodes, self.springs = track.as_stack()._engine_layout()
+        self.k, self.c = ground.stiffness, ground.damping
+        self.rail_ei = self.nodes[0]["beams"][0][0]
+        self.top_mass = self.nodes[0]["mass"] + sum(b[1] for b in self.nodes[0]["beams"])
+        self.hysteretic = any(b[2] > 0 for n in self.nodes for b in n["beams"]) or any(s[1] > 0 for s in self.springs)
+        self.timers = {"integrand": 0.0, "sums": 0.0}
+
+    def rail_stiffness(self, beta, omega):
+        sgn = np.sign(omega)
+        w2 = omega * omega
+
+        def own(node):
+            k = -w2 * node["mass"]
+            for ei, m, eta in node["beams"]:
+                k = k + ei * (1 + 1j * eta * sgn) * beta**4 - w2 * m
+            return k
+
+        D = own(self.nodes[-1]) + (self.k + 1j * omega * self.c)
+        for i in range(len(self.springs) - 1, -1, -1):
+            k, eta, m = self.springs[i]
+            ks = k * (1 + 1j * eta * sgn)
+            a, b = ks - w2 * m / 3, -ks - w2 * m / 6
+            t = -b / (a + D)
+            D = own(self.nodes[i]) + a + b * t
+        return D
+
+    def integrand(self, Omega, speed, beta):
+        t0 = time.perf_counter()
+        F = 1.0 / self.rail_stiffness(beta, Omega - beta * speed)
+        self.timers["integrand"] += time.perf_counter() - t0
+        return F
+
+    def characteristic_wavenumber(self, Omega, speed):
+        probe = 0.0 if Omega != 0 else 1e-3
+        kr = abs(self.rail_stiffness(np.array([probe]), np.array([Omega - probe * speed]))[0])
+        ei, m = self.rail_ei, self.top_mass
+        beta = max((kr / ei) ** 0.25, (m * Omega**2 / ei) ** 0.25, speed * math.sqrt(m / ei))
+        return beta if beta > 1e-3 else 1e-3
+
+    class Rule:
+        def __init__(self, owner, Omega, speed, step, size, jump, jump_on):
+            self.step, self.size = step, size
+            self.offset = math.fmod(jump, step)
+            if self.offset < 0:
+                self.offset += step
+            self.samples = owner.integrand(Omega, speed, self.beta(np.arange(size)))
+            self.sums = None
+            self.pending = [(0, size)]
+            self.locate(jump, jump_on)
+
+        def beta(self, j):
+            return self.offset + (j - 0.5 * self.size + 0.5) * self.step
+
+        def locate(self, jump, jump_on):
+            k = round((jump - self.offset) / self.step) + 0.5 * self.size
+            self.jump = int(k) if jump_on and 3 <= k <= self.size - 3 else -1
+
+        def double_range(self, owner, Omega, speed, jump, jump_on):
+            n = self.size
+            old = self.samples
+            self.size = 2 * n
+            new = np.empty(2 * n, dtype=complex)
+            new[n // 2:n // 2 + n] = old
+            new[:n // 2] = owner.integrand(Omega, speed, self.beta(np.arange(n // 2)))
+            new[n + n // 2:] = owner.integrand(Omega, speed, self.beta(np.arange(n + n // 2, 2 * n)))
+            self.samples = new
+            self.pending = [(a + n // 2, b + n // 2) for a, b in self.pending] + [(0, n // 2), (n + n // 2, 2 * n)]
+            self.locate(jump, jump_on)
+
+        def values(self, owner, xi):
+            t0 = time.perf_counter()
+            if self.sums is None:
+                self.sums = np.zeros(xi.size, dtype=complex)
+                self.pending = [(0, self.size)]
+            for a, b in self.pending:
+                j = np.arange(a, b)
+                self.sums += np.exp(1j * np.outer(xi, self.beta(j))) @ self.samples[a:b]
+            self.pending = []
+            out = self.step / (2 * math.pi) * self.sums
+            if self.jump >= 0:
+                k = self.jump
+                j = np.arange(k - 3, k + 3)
+                f = self.samples[j][None, :] * np.exp(1j * np.outer(xi, self.beta(j)))
+                right = -2 * f[:, 3] + 3 * f[:, 4] - f[:, 5]
+                left = 2 * f[:, 2] - 3 * f[:, 1] + f[:, 0]
+                out = out + self.step / (24 * 2 * math.pi) * (left - right)
+            owner.timers["sums"] += time.perf_counter() - t0
+            return out
+
+    def tail(self, rule):
+        n = rule.size
+        total, decaying = 0.0, True
+        for end, half in ((0, n // 4), (n - 1, 3 * n // 4)):
+            fe, fh = abs(rule.samples[end]), abs(rule.samples[half])
+            if fe == 0:
+                continue
+            p = math.log(fh / fe) / math.log(abs(rule.beta(end)) / abs(rule.beta(half)))
+            if not p > 1.5:
+                decaying, p = False, 1.5
+            total += 2 * fe * abs(rule.beta(end)) / ((p - 1) * 2 * math.pi)
+        return total if decaying else math.inf
+
+    def rail_receptance(self, Omega, speed, xi, tolerance):
+        xs = np.concatenate([[0.0], xi])
+        jump = Omega / speed if speed > 0 else 0.0
+        jump_on = self.hysteretic and speed > 0
+        beta_s = self.characteristic_wavenumber(Omega, speed)
+        step = math.pi / (2 * (np.abs(xi).max() + 16 * math.pi / beta_s))
+        size = 16
+        while size < 2 * 8 * beta_s / step:
+            size *= 2
+        fine = self.Rule(self, Omega, speed, step, size, jump, jump_on)
+        coarse = self.Rule(self, Omega, speed, 2 * step, size // 2, jump, jump_on)
+        while True:
+            wf, wc = fine.values(self, xs), coarse.values(self, xs)
+            scale = np.abs(wf).max()
+            step_error = np.abs(wf - wc).max()
+            range_error = self.tail(fine)
+            target = 0.5 * tolerance * scale
+            if (range_error <= target and step_error <= target) or 2 * fine.size > MAX_SIZE:
+                return wf[1:], fine.size
+            if range_error > target:
+                fine.double_range(self, Omega, speed, jump, jump_on)
+                coarse.double_range(self, Omega, speed, jump, jump_on)
+            else:
+                coarse = fine
+                fine = self.Rule(self, Omega, speed, coarse.step / 2, coarse.size * 2, jump, jump_on)
+
+
+def best_of(fn, repeats):
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def main():
+    tg = rv.TrackGround(TRACK, GROUND)
+    ref = NumpyMovingLoad(TRACK, GROUND)
+    omega = 2 * math.pi * FREQUENCY
+    print(f"moving-load rail receptances: {TRACK.__class__.__name__} (Table 3) on a Winkler bed "
+          f"k = {GROUND.stiffness:g} N/m^2, c = {GROUND.damping:g} N s/m^2; speed {SPEED} m/s; "
+          f"Mk 3 contacts {CONTACTS.tolist()} m -> {OFFSETS.size} offsets; tolerance {TOLERANCE:g}")
+
+    # 1. one line
+    t_cpp, res = best_of(lambda: tg.rail_receptance(FREQUENCY, SPEED, OFFSETS, full_output=True), 20)
+    t_np, (w_np, n_np) = best_of(lambda: ref.rail_receptance(omega, SPEED, OFFSETS, TOLERANCE), 5)
+    agree = np.abs(res.values - w_np).max() / np.abs(res.values).max()
+    print(f"\n1. one line, f = {FREQUENCY} Hz: grid N = {int(res.grid_size)} (numpy: {n_np}), "
+          f"max |w_cpp - w_numpy| / max |w| = {agree:.1e}")
+    print(f"   C++ {t_cpp * 1e3:8.2f} ms   numpy {t_np * 1e3:8.2f} ms   ratio {t_np / t_cpp:6.1f}x")
+
+    # Where the time goes, C++: the integrand over the final grid (fine + coarse samples) and
+    # one fixed-grid pass (integrand + sums at the final grid, no adaptation).
+    N = int(res.grid_size)
+    beta = (np.arange(N + N // 2) - 0.75 * N) * float(res.wavenumber_step)
+    w = omega - beta * SPEED
+    t_int, _ = best_of(lambda: tg._engine.condense(beta=beta, omega=w), 20)
+    grid = rv.WavenumberGrid(float(res.wavenumber_step), N)
+    t_pass, _ = best_of(lambda: tg.rail_receptance(FREQUENCY, SPEED, OFFSETS, grid=grid), 20)
+    print(f"   C++: integrand at the final grid's {N + N // 2} samples {t_int * 1e3:.2f} ms, one fixed-grid pass "
+          f"{t_pass * 1e3:.2f} ms (sums {max(t_pass - t_int, 0) * 1e3:.2f} ms), adaptation "
+          f"{max(t_cpp - t_pass, 0) * 1e3:.2f} ms")
+    ref.timers = {"integrand": 0.0, "sums": 0.0}
+    ref.rail_receptance(omega, SPEED, OFFSETS, TOLERANCE)
+    print(f"   numpy (one run): integrand {ref.timers['integrand'] * 1e3:.2f} ms, sums {ref.timers['sums'] * 1e3:.2f} ms")
+
+    # 2. 400 frequencies
+    t_cpp, res = best_of(lambda: tg.rail_receptance(FREQUENCIES, SPEED, OFFSETS, full_output=True), 3)
+    ref.timers = {"integrand": 0.0, "sums": 0.0}
+
+    def numpy_all():
+        return np.array([ref.rail_receptance(2 * math.pi * f, SPEED, OFFSETS, TOLERANCE)[0] for f in FREQUENCIES])
+
+    t_np, w_np = best_of(numpy_all, 1)
+    agree = np.abs(res.values - w_np).max() / np.abs(res.values).max()
+    sizes = res.grid_size
+    print(f"\n2. {FREQUENCIES.size} frequencies {FREQUENCIES[0]:g}-{FREQUENCIES[-1]:g} Hz: grid N from "
+          f"{int(sizes.min())} to {int(sizes.max())} (median {int(np.median(sizes))}), agreement {agree:.1e}")
+    print(f"   C++ {t_cpp:8.3f} s    numpy {t_np:8.3f} s    ratio {t_np / t_cpp:6.1f}x   "
+          f"({t_cpp / FREQUENCIES.size * 1e3:.2f} ms and {t_np / FREQUENCIES.size * 1e3:.1f} ms per frequency)")
+    print(f"   numpy: integrand {ref.timers['integrand']:.2f} s, sums {ref.timers['sums']:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
