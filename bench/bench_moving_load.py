@@ -9,8 +9,8 @@ Two workloads on the lighter ballasted track (Sheng et al. 2004, Table 3) on a W
 
 railvib's C++ engine is set side by side with a plain numpy implementation, written below, of
 the same steps: the same first grid, the same offset rule with the cell boundary at
-beta = Omega/c, the same fine and coarse rules, jump correction, tail estimate and adaptation,
-the same reuse of samples and sums. Both land on the same grids, and their results agree to
+beta = Omega/c, the same fine and coarse rules, jump correction, modelled power-law tail and
+its error, the same adaptation, the same reuse of samples and sums. Both land on the same grids, and their results agree to
 rounding (printed). Times are the best of several repeats, on whatever else this machine is
 running; absolute figures are printed beside the ratios.
 """
@@ -129,18 +129,68 @@ class NumpyMovingLoad:
             owner.timers["sums"] += time.perf_counter() - t0
             return out
 
-    def tail(self, rule):
+    LAGUERRE = np.polynomial.laguerre.laggauss(24)
+    LEGENDRE = np.polynomial.legendre.leggauss(24)
+
+    @classmethod
+    def power_tail(cls, p, v):
+        """J(p, v) = int_1^inf t^-p exp(i v t) dt for an array v (the engine's four branches)."""
+        v = np.asarray(v, dtype=float)
+        out = np.empty(v.shape, dtype=complex)
+        a = np.abs(v)
+        sgn = np.where(v >= 0, 1.0, -1.0)
+        zero = v == 0
+        out[zero] = 1 / (p - 1)
+        big = a >= 40
+        if np.any(big):
+            vb = v[big]
+            term, total = np.ones_like(vb, dtype=complex), np.zeros_like(vb, dtype=complex)
+            for k in range(12):
+                total += term
+                term = term * (p + k) / (1j * vb)
+            out[big] = 1j / vb * np.exp(1j * vb) * total
+        mid = (a >= 4) & ~big
+        x, w = cls.LAGUERRE
+        if np.any(mid):
+            vm, am, sm = v[mid], a[mid], sgn[mid]
+            q = (w[None, :] * (1 + 1j * sm[:, None] * x[None, :] / am[:, None]) ** (-p)).sum(axis=1)
+            out[mid] = 1j * sm / am * np.exp(1j * vm) * q
+        small = (a < 4) & ~zero
+        if np.any(small):
+            vs, as_, ss = v[small], a[small], sgn[small]
+            T = 4 / as_
+            half = 0.5 * np.log(T)
+            xg, wg = cls.LEGENDRE
+            t = np.exp(half[:, None] * (1 + xg[None, :]))
+            near = (wg[None, :] * t ** (1 - p) * np.exp(1j * vs[:, None] * t)).sum(axis=1)
+            out[small] = half * near + T ** (1 - p) * cls.power_tail(p, 4 * ss)
+        return out
+
+    def tail(self, rule, xi, jump, jump_on):
+        """The modelled tail at the points and its error (max over the points)."""
         n = rule.size
-        total, decaying = 0.0, True
-        for end, half in ((0, n // 4), (n - 1, 3 * n // 4)):
-            fe, fh = abs(rule.samples[end]), abs(rule.samples[half])
-            if fe == 0:
+        total = np.zeros(xi.size, dtype=complex)
+        error = np.zeros(xi.size)
+        decaying = True
+        for end, half, quarter, direction in ((0, n // 4, 3 * n // 8, -1.0), (n - 1, 3 * n // 4, 5 * n // 8, 1.0)):
+            b0, b1, b2 = (abs(rule.beta(j)) for j in (end, half, quarter))
+            F0, F1, F2 = rule.samples[end], rule.samples[half], rule.samples[quarter]
+            if F0 == 0:
                 continue
-            p = math.log(fh / fe) / math.log(abs(rule.beta(end)) / abs(rule.beta(half)))
-            if not p > 1.5:
-                decaying, p = False, 1.5
-            total += 2 * fe * abs(rule.beta(end)) / ((p - 1) * 2 * math.pi)
-        return total if decaying else math.inf
+            p_last = math.log(abs(F1) / abs(F0)) / math.log(b0 / b1)
+            p_prev = math.log(abs(F2) / abs(F1)) / math.log(b1 / b2)
+            decaying = decaying and p_last > 1.5 and p_prev > 1.5
+            mismatch = abs(F1 / (F0 * (b1 / b0) ** (-p_last)) - 1)
+            past = jump_on and (jump < rule.beta(0) if direction < 0 else jump > rule.beta(n - 1))
+            edge = b0 + 0.5 * rule.step
+
+            def side(p):
+                return F0 * (b0 / edge) ** p * edge * self.power_tail(p, direction * edge * xi) / (2 * math.pi)
+
+            last = side(max(p_last, 1.5))
+            total += last
+            error += 2 * np.abs(last - side(max(p_prev, 1.5))) + np.abs(last) * (mismatch + (1.0 if past else 0.0))
+        return total, (error.max() if decaying else math.inf)
 
     def rail_receptance(self, Omega, speed, xi, tolerance):
         xs = np.concatenate([[0.0], xi])
@@ -154,10 +204,11 @@ class NumpyMovingLoad:
         fine = self.Rule(self, Omega, speed, step, size, jump, jump_on)
         coarse = self.Rule(self, Omega, speed, 2 * step, size // 2, jump, jump_on)
         while True:
-            wf, wc = fine.values(self, xs), coarse.values(self, xs)
+            tail_f, range_error = self.tail(fine, xs, jump, jump_on)
+            tail_c, _ = self.tail(coarse, xs, jump, jump_on)
+            wf, wc = fine.values(self, xs) + tail_f, coarse.values(self, xs) + tail_c
             scale = np.abs(wf).max()
             step_error = np.abs(wf - wc).max()
-            range_error = self.tail(fine)
             target = 0.5 * tolerance * scale
             if (range_error <= target and step_error <= target) or 2 * fine.size > MAX_SIZE:
                 return wf[1:], fine.size

@@ -236,9 +236,10 @@ TEST(jump_correction_raises_the_order) {
 TEST(power_law_tail_integral) {
   // J(p, v) = int_1^inf t^-p exp(i v t) dt, the modelled tail beyond the range, on all four
   // branches and both sides of their switches (|v| = 4, 40), against composite Simpson on
-  // [1, T] (T >= 40/|v|, 2e5 panels) plus the two-term integration-by-parts remainder from T,
-  // exp(i v T)(i/v) T^-p (1 + p/(i v T)), whose error p(p+1)/(vT)^2 T^-p/|v| is < 1e-6 of J.
-  // 2e-6: the branch accuracy (Gauss-Laguerre at |v| = 4 and p = 5.5 is the worst, ~3e-7).
+  // [1, T] (T >= 40/|v|, 2e5 panels) plus the three-term integration-by-parts remainder from T,
+  // exp(i v T)(i/v) T^-p (1 + p/(i v T) + p(p+1)/(i v T)^2), whose error
+  // p(p+1)(p+2)/(vT)^3 T^-p/|v| is < 2e-7 of J. 1e-6: the branch accuracy (Gauss-Laguerre at
+  // |v| = 4 and p = 5.5 is the worst, ~3e-7).
   for (Real p : {1.8, 4.0, 5.5})
     for (Real v : {0.0, 0.3, -0.3, 3.9, -3.9, 4.1, 12.0, -39.0, 41.0, -200.0}) {
       Complex ref;
@@ -252,9 +253,9 @@ TEST(power_law_tail_integral) {
         Complex sum = f(1.0) + f(T);
         for (int k = 1; k < panels; ++k) sum += (k % 2 ? 4.0 : 2.0) * f(1.0 + k * dt);
         ref = sum * dt / 3.0 + std::polar(1.0, v * T) * Complex(0.0, 1.0 / v) * std::pow(T, -p) *
-                                    (1.0 + p / Complex(0.0, v * T));
+                                    (1.0 + p / Complex(0.0, v * T) + p * (p + 1.0) / std::pow(Complex(0.0, v * T), 2));
       }
-      CHECK_NEAR(moving_load::detail::power_tail(p, v), ref, 2e-6);
+      CHECK_NEAR(moving_load::detail::power_tail(p, v), ref, 1e-6);
     }
 }
 
