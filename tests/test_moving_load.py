@@ -211,6 +211,22 @@ def test_line_equals_points_on_the_same_grid():
     assert ground.values.shape == ground.x.shape and ground.converged
 
 
+def test_maximum_along_the_line():
+    # The largest |w| along the rail and the ground centreline (paper Figs 10-11 per unit force):
+    # at least the value under the load, and the largest of the line. For a static load on a
+    # beam on a bed the peak is under the load: Hetenyi's deflection, to the tolerance.
+    tg = lighter_on_winkler()
+    peaks = tg.maximum_rail_receptance([10.0, 60.0], 40.0, half_length=20.0)
+    assert peaks.shape == (2,)
+    for f, peak in zip([10.0, 60.0], peaks):
+        assert peak >= abs(tg.rail_receptance(f, 40.0, 0.0)) * (1 - 1e-6)
+        assert peak == np.abs(tg.rail_receptance_line(f, 40.0, 20.0).values).max()
+    assert tg.maximum_ground_receptance(10.0, 40.0, half_length=20.0).shape == ()
+    beam, _ = beam_on_bed()
+    assert beam.maximum_rail_receptance(0.0, 0.0, 10.0) == pytest.approx(
+        winkler_beam_static_deflection(EI, K_BED), rel=1e-6)
+
+
 def test_shapes_and_frequency_axis():
     tg = lighter_on_winkler()
     x = np.array([[0.0, 1.0], [2.0, 3.0]])

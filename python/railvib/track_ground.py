@@ -60,10 +60,11 @@ class WavenumberGrid:
 class MovingLoadResult:
     """Receptances and how they were obtained.
 
-    values: complex receptance [m/N]; error_estimate: its error bound [m/N], same shape
-    (``|w_h - w_2h|`` plus the range truncation estimate). Per load frequency: the grid of the
-    result (``wavenumber_step`` [rad/m], ``wavenumber_range`` [rad/m], ``grid_size``) and
-    whether the tolerance was met (``converged``).
+    values: complex receptance [m/N]; error_estimate: an absolute error bound [m/N], same shape
+    and the same at every point of one frequency (the largest ``|w_h - w_2h|`` over the points
+    and the load's own, plus the error of the modelled tail beyond the range). Per load
+    frequency: the grid of the result (``wavenumber_step`` [rad/m], ``wavenumber_range``
+    [rad/m], ``grid_size``) and whether the tolerance was met (``converged``).
     """
 
     values: np.ndarray
@@ -78,8 +79,9 @@ class MovingLoadResult:
 class ResponseLine:
     """A receptance along a whole line on the FFT's own grid (no interpolation).
 
-    x: moving coordinate [m]; values [m/N]; error_estimate [m/N]; the grid and convergence
-    as in :class:`MovingLoadResult` (scalars).
+    x: moving coordinate [m], spacing 2 pi / (grid_size wavenumber_step); values [m/N];
+    error_estimate [m/N] (one absolute bound, as in :class:`MovingLoadResult`); the grid and
+    convergence as scalars.
     """
 
     x: np.ndarray
@@ -259,6 +261,26 @@ class TrackGround:
         return self._line(lambda w, c, h, s, kw: self._engine.ground_line(Omega=w, speed=c, y=y, half_length=h,
                                                                            max_spacing=s, **kw),
                           frequency, speed, half_length, spacing, tolerance, grid, "ground_receptance_line")
+
+    def maximum_rail_receptance(self, frequency, speed, half_length, spacing=None, *,
+                                tolerance: float = DEFAULT_TOLERANCE):
+        """max over |x| <= half_length [m] of |w_R(x)| [m/N] for each load frequency [Hz]: the
+        largest rail displacement per unit moving load (times the wheel-rail force, paper
+        Fig. 10). One FFT line per frequency; shape of ``frequency``."""
+        freq, _ = self._load(frequency, speed)
+        peaks = [np.abs(self.rail_receptance_line(f, speed, half_length, spacing, tolerance=tolerance).values).max()
+                 for f in np.atleast_1d(freq)]
+        return np.asarray(peaks).reshape(freq.shape)
+
+    def maximum_ground_receptance(self, frequency, speed, half_length, y=0.0, spacing=None, *,
+                                  tolerance: float = DEFAULT_TOLERANCE):
+        """max over |x| <= half_length [m] of |w_G(x, y)| [m/N] for each load frequency [Hz]
+        (paper Fig. 11 on the centreline, y = 0). Shape of ``frequency``."""
+        freq, _ = self._load(frequency, speed)
+        peaks = [np.abs(self.ground_receptance_line(f, speed, half_length, y, spacing,
+                                                    tolerance=tolerance).values).max()
+                 for f in np.atleast_1d(freq)]
+        return np.asarray(peaks).reshape(freq.shape)
 
 
 def _merge_reports(a: dict, b: dict) -> dict:

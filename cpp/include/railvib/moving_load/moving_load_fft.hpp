@@ -11,26 +11,37 @@
 ///
 /// The rule. Midpoints of cells of width h: beta_j = o + (j - N/2 + 1/2) h, j = 0..N-1, N a
 /// power of two. The offset o = fmod(Omega/c, h) puts a cell boundary at beta = Omega/c, where
-/// omega changes sign: with hysteretic damping the integrand jumps there (sgn omega), and a
-/// jump on a cell boundary costs the midpoint rule O(h^2) instead of O(h). For Omega = 0 (or
-/// c = 0) o = 0 and no node is ever at beta = 0: the point beta = 0, omega = 0, where k_G of a
-/// half-space vanishes logarithmically, is a cell boundary and never sampled.
+/// omega changes sign and, with hysteretic damping, the integrand jumps (sgn omega). For
+/// Omega = 0 (or c = 0) o = 0: beta = 0 is a cell boundary, so the point beta = 0, omega = 0,
+/// where k_G of a half-space vanishes logarithmically, is never sampled.
 ///
-/// The error estimate. Poisson's summation formula gives the rule's result as
+/// Corrections (each derived where it is implemented):
+/// - the jump at beta = Omega/c: Euler-Maclaurin's h^2/24 term from one-sided differences,
+///   which turns the rule's O(h^2) there into O(h^4);
+/// - a log singularity at beta = 0 (Omega = 0 over a ground with no static settlement): the
+///   rule's exact overshoot (h/2pi)(log 2/2)(A_+ + A_-) for F ~ A log|beta|, O(h) -> O(h^2 log h);
+/// - the tail beyond the range B = N h/2: the power law through the last samples integrated to
+///   infinity, F ~ |beta|^-p with p read off the last octave (p = 4 for a rail: 1/(EI beta^4)),
+///   which lets B stop at ~10-30 characteristic wavenumbers instead of ~100-300.
+///
+/// The error estimate. Poisson's summation formula gives the plain rule's result as
 ///   sum_n (-1)^n exp(i 2 pi n o / h) w(xi - n L),  L = 2 pi / h:
-/// the exact w plus its aliases one period away (and, for a log-singular integrand, an O(h)
-/// local error). The returned result uses step h; the same integral with step 2h (period L/2,
-/// errors far larger) is formed alongside, and |w_h - w_2h| bounds the error of w_h (it is about
-/// the error of w_2h). The truncation of the range B = N h / 2 is estimated from the power-law
-/// decay |F| ~ |beta|^-p read off the last octave at each end: int_B^inf |F| = |F(B)| B/(p-1).
-/// The grid is adapted (range doubled while the tail is too large, step halved while the step
-/// error is) until both are below tolerance/2 times the response scale max |w| (which includes
-/// w(0), under the load); halving the step reuses the fine samples as the new coarse rule.
+/// the exact w plus its aliases one period away, plus the algebraic errors the corrections
+/// reduce. The returned result uses step h; the same integral with step 2h (period L/2, errors
+/// far larger) is formed alongside, and |w_h - w_2h| bounds the error of w_h (it is about the
+/// error of w_2h). Its maximum over the outputs and xi = 0 is used for every output: pointwise
+/// it can be small by coincidence far from the load. The tail model's error is estimated from
+/// the change with the exponent of the octave before and its phase drift. The grid is adapted
+/// (range doubled while the tail error is too large, step halved while the step error is)
+/// until both are below tolerance/2 times max |w| (which includes w(0), under the load);
+/// halving the step reuses the fine samples and sums as the new coarse rule, doubling the
+/// range samples and sums only the new outer half.
 ///
 /// Points or lines. At a handful of points (contact offsets, receivers) the sum is done
-/// directly, O(N) per point, exact for the discretised integral, with no interpolation error
-/// to estimate. A whole line (the maximum along the rail, paper Figs 10-11) is one FFT of N
-/// points, on its own grid xi_m = (m - N/2) 2pi/(N h); no interpolation either.
+/// directly, O(N) per point (Horner in exp(i h xi)), exact for the discretised integral, with
+/// no interpolation error to estimate; 13 contact offsets on N = 4096 cost ~0.1 ms. A whole
+/// line (the maximum along the rail, paper Figs 10-11) is one FFT of N points on its own grid
+/// xi_m = (m - N/2) 2pi/(N h), no interpolation either.
 
 #include <algorithm>
 #include <cmath>
@@ -76,7 +87,7 @@ struct IntegrationReport {
   Real offset = 0.0;       ///< o [rad/m]
   Real scale = 0.0;        ///< max |w| over the outputs and xi = 0 [m/N]
   Real step_error = 0.0;   ///< max |w_h - w_2h| over the outputs [m/N]
-  Real range_error = 0.0;  ///< truncation estimate [m/N] (inf if the integrand is not decaying)
+  Real range_error = 0.0;  ///< error of the modelled tail [m/N] (inf if the integrand is not decaying)
   bool converged = false;  ///< both errors <= tolerance/2 * scale
   Real error() const { return step_error + range_error; }
 };
