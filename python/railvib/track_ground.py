@@ -207,7 +207,7 @@ class TrackGround:
         errors = np.empty((n_freq, xi.size))
         flat_x, flat_y = xi.ravel(), yy.ravel()
         merged = None
-        for offset in np.unique(flat_y):
+        for offset in (np.unique(flat_y) if flat_y.size else np.zeros(1)):
             where = np.flatnonzero(flat_y == offset)
             v, e, report = self._engine.ground_receptance(
                 Omega=np.atleast_1d(angular_frequency(freq)), speed=speed,

@@ -149,6 +149,9 @@ TEST(fryba_beam_on_damped_winkler_bed) {
     Real err[3];
     const auto report = ml.rail_receptance(0.0, c, xi, 3, w, err, o);
     CHECK(report.converged);
+    // With the modelled 1/(EI beta^4) tail the range stops at ~30 rad/m: N = 2048 here, where
+    // truncating with a tail estimate alone needed 16384.
+    CHECK(report.grid.size <= 4096);
     for (int i = 0; i < 3; ++i) {
       const Complex ref = fryba(EI, m, k, cd, c, xi[i]);
       CHECK_NEAR(w[i], ref, 1e-4);
@@ -184,6 +187,7 @@ TEST(log_singular_ground_is_never_sampled_at_the_singular_point) {
     Real err;
     const auto report = ml.rail_receptance(0.0, c, &xi, 1, &w, &err, o);
     CHECK(g->singular_requests == 0);
+    CHECK(report.grid.size <= 8192);  // the log correction at work: the O(h) rule needed 524288
     CHECK(std::isfinite(w.real()) && std::isfinite(w.imag()));
     CHECK(report.converged);
     // With the log correction the rule is O(h^2 log h) (O(h) without, which needed 128 times

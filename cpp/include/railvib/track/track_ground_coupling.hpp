@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "railvib/detail/complex_arithmetic.hpp"
 #include "railvib/ground/ground_under_track.hpp"
 #include "railvib/track/track_stack.hpp"
 #include "railvib/types.hpp"
@@ -47,12 +48,19 @@ class TrackGroundCoupling {
 
   /// @brief U(beta, y, omega) = T_G H: ground-surface displacement at offset y [m] per unit
   /// rail force in the (beta, omega) domain [m^2/N; m/N after (1/2pi) int d beta]. Two batched
-  /// ground calls: k_G for the condensation, H at y.
+  /// ground calls, k_G for the condensation and H at y; one on the centreline, where
+  /// H(beta, 0, omega) = 1/k_G by the definition of k_G (DESIGN.md 3.2).
   void ground_displacement(const Real* beta, const Real* omega, std::size_t n, Real y, Complex* out) const {
-    std::vector<Complex> kg(n), h(n);
+    std::vector<Complex> kg(n), h;
     ground_->stiffness(beta, omega, n, kg.data());
-    ground_->displacement(beta, omega, n, y, h.data());
-    for (std::size_t i = 0; i < n; ++i) out[i] = track_.condense(beta[i], omega[i], kg[i]).ground_force * h[i];
+    if (y != 0.0) {
+      h.resize(n);
+      ground_->displacement(beta, omega, n, y, h.data());
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Complex tg = track_.condense(beta[i], omega[i], kg[i]).ground_force;
+      out[i] = y != 0.0 ? tg * h[i] : detail::divide(tg, kg[i]);
+    }
   }
 
  private:
