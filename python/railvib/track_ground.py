@@ -159,13 +159,14 @@ class TrackGround:
         return dict(tolerance=tolerance, step=grid.step, size=grid.size, max_size=MAX_GRID_SIZE)
 
     @staticmethod
-    def _warn(converged, what):
+    def _warn(converged, what, user_grid):
         if not np.all(converged):
-            warnings.warn(f"{what}: the wavenumber grid reached {MAX_GRID_SIZE} points before the "
-                          "tolerance was met; see error_estimate", ConvergenceWarning, stacklevel=3)
+            reason = ("the grid given does not meet the tolerance" if user_grid else
+                      f"the wavenumber grid reached {MAX_GRID_SIZE} points before meeting the tolerance")
+            warnings.warn(f"{what}: {reason}; see error_estimate", ConvergenceWarning, stacklevel=3)
 
-    def _result(self, freq, shape, values, errors, report, full_output, what):
-        self._warn(report["converged"], what)
+    def _result(self, freq, shape, values, errors, report, full_output, what, user_grid):
+        self._warn(report["converged"], what, user_grid)
         out_shape = freq.shape + shape
         result = MovingLoadResult(values=values.reshape(out_shape), error_estimate=errors.reshape(out_shape),
                                   wavenumber_step=report["step"].reshape(freq.shape),
@@ -190,7 +191,8 @@ class TrackGround:
         kw = self._grid(tolerance, grid)
         values, errors, report = self._engine.rail_receptance(
             Omega=np.atleast_1d(angular_frequency(freq)), speed=speed, xi=xi.ravel(), **kw)
-        return self._result(freq, xi.shape, values, errors, report, full_output, "rail_receptance")
+        return self._result(freq, xi.shape, values, errors, report, full_output, "rail_receptance",
+                            grid is not None)
 
     def ground_receptance(self, frequency, speed, x, y, *, tolerance: float = DEFAULT_TOLERANCE,
                           grid: Optional[WavenumberGrid] = None, full_output: bool = False):
@@ -214,7 +216,8 @@ class TrackGround:
                 xi=np.ascontiguousarray(flat_x[where]), y=float(offset), **kw)
             values[:, where], errors[:, where] = v, e
             merged = report if merged is None else _merge_reports(merged, report)
-        return self._result(freq, xi.shape, values, errors, merged, full_output, "ground_receptance")
+        return self._result(freq, xi.shape, values, errors, merged, full_output, "ground_receptance",
+                            grid is not None)
 
     def rail_receptance_matrix(self, frequency, speed, positions, *, tolerance: float = DEFAULT_TOLERANCE,
                                grid: Optional[WavenumberGrid] = None):
@@ -239,7 +242,7 @@ class TrackGround:
         spacing = finite_number("spacing [m]", spacing, minimum=0.0, minimum_inclusive=False)
         kw = self._grid(tolerance, grid)
         x, values, errors, report = call(float(angular_frequency(freq)), speed, half_length, spacing, kw)
-        self._warn(report["converged"], what)
+        self._warn(report["converged"], what, grid is not None)
         return ResponseLine(x=x, values=values, error_estimate=errors, wavenumber_step=float(report["step"][0]),
                             wavenumber_range=float(report["range"][0]), grid_size=int(report["size"][0]),
                             converged=bool(report["converged"][0]))
