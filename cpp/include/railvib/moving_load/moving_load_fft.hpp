@@ -633,8 +633,9 @@ class MovingLoad {
     return f;
   }
 
-  // First grid: range 8 beta_s (the integrand is down ~8^4 there), coarse alias period L/2 =
-  // pi/h reaching beyond the farthest distance by 8 characteristic wavelengths (16 pi/beta_s).
+  // First grid: range 8 beta_s (the integrand is down ~8^4 there); half the coarse rule's alias
+  // period, pi/(2h), reaching beyond the farthest distance by 8 characteristic wavelengths
+  // (16 pi/beta_s). Damping is not guessed: the step halvings measure the decay it sets.
   WavenumberGrid first_grid(Real Omega, Real speed, Real distance, Real min_range) const {
     const Real beta_s = characteristic_wavenumber(Omega, speed);
     const Real range = std::max(8.0 * beta_s, min_range);
