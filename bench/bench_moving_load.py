@@ -3,7 +3,7 @@
 Two workloads on the lighter ballasted track (Sheng et al. 2004, Table 3) on a Winkler bed:
 
 1. one moving-load line: w_R at every contact offset a_j - a_k of a 4-axle coach (bogie
-   centres 2 x 8 m, wheelbase 2 x 1.3 m, Table 5; 13 distinct offsets), one load frequency,
+   centres 2 x 8 m, wheelbase 2 x 1.3 m, Table 5; 16 pairs, 9 distinct offsets), one load frequency,
    one speed;
 2. the same for 400 load frequencies (1-100 Hz).
 
@@ -235,7 +235,7 @@ def main():
     omega = 2 * math.pi * FREQUENCY
     print(f"moving-load rail receptances: {TRACK.__class__.__name__} (Table 3) on a Winkler bed "
           f"k = {GROUND.stiffness:g} N/m^2, c = {GROUND.damping:g} N s/m^2; speed {SPEED} m/s; "
-          f"Mk 3 contacts {CONTACTS.tolist()} m -> {OFFSETS.size} offsets; tolerance {TOLERANCE:g}")
+          f"Mk 3 contacts {CONTACTS.tolist()} m -> {OFFSETS.size} distinct offsets; tolerance {TOLERANCE:g}")
 
     # 1. one line
     t_cpp, res = best_of(lambda: tg.rail_receptance(FREQUENCY, SPEED, OFFSETS, full_output=True), 20)

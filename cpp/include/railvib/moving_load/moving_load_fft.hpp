@@ -39,7 +39,7 @@
 ///
 /// Points or lines. At a handful of points (contact offsets, receivers) the sum is done
 /// directly, O(N) per point (Horner in exp(i h xi)), exact for the discretised integral, with
-/// no interpolation error to estimate; 13 contact offsets on N = 4096 cost ~0.1 ms. A whole
+/// no interpolation error to estimate; the 9 offsets of a 4-axle coach on N = 4096 cost ~0.1 ms. A whole
 /// line (the maximum along the rail, paper Figs 10-11) is one FFT of N points on its own grid
 /// xi_m = (m - N/2) 2pi/(N h), no interpolation either.
 
