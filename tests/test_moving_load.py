@@ -37,10 +37,11 @@ def lighter_on_winkler(elastic=False):
     return rv.TrackGround(t, rv.WinklerFoundation(1e8, 2e5))
 
 
-@pytest.mark.parametrize("ratio", [0.5, 0.9])
+@pytest.mark.parametrize("ratio", [0.5, 0.9, 1.0, 1.5])
 def test_fryba_deflection(ratio):
-    # The issue asks 1e-4 relative; the engine at tolerance 1e-6 gives ~1e-8. The actual error is
-    # also inside the returned estimate.
+    # 0.5 and 0.9 of the critical speed (the issue's cases), at it and above it (waves trail the
+    # load). The issue asks 1e-4 relative; the engine at tolerance 1e-6 gives ~1e-8 (2e-7 at
+    # 1.5 c_cr, where the estimate is 2e-6). The actual error is inside the returned estimate.
     tg, damping = beam_on_bed()
     c = ratio * CRITICAL
     x = np.array([0.0, 0.5, -0.5, 1.5, -1.5, 4.0, -4.0])
