@@ -36,6 +36,22 @@ void same_length(const RealArray& a, const RealArray& b) {
   if (length_of(a, "beta") != length_of(b, "omega")) throw std::invalid_argument("beta and omega must be equally long");
 }
 
+// out[i] from call(beta, omega, n, out) over equally long 1D arrays, GIL released.
+template <class Call>
+py::array_t<Complex> pairwise(const RealArray& beta, const RealArray& omega, Call call) {
+  same_length(beta, omega);
+  const auto n = static_cast<std::size_t>(beta.shape(0));
+  py::array_t<Complex> out(n);
+  const Real* b = beta.data();
+  const Real* w = omega.data();
+  Complex* o = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    call(b, w, n, o);
+  }
+  return out;
+}
+
 // nodes: [{"beams": [(EI, m, eta), ...], "mass": m}, ...]; springs: [(k, eta, m), ...]
 TrackStack make_stack(const std::vector<py::dict>& nodes, const std::vector<std::tuple<Real, Real, Real>>& springs) {
   std::vector<StackNode> n;
@@ -122,33 +138,17 @@ void register_track(py::module_& m) {
       .def(
           "stiffness",
           [](const GroundUnderTrack& g, const RealArray& beta, const RealArray& omega) {
-            same_length(beta, omega);
-            py::array_t<Complex> out(beta.shape(0));
-            const Real* b = beta.data();
-            const Real* w = omega.data();
-            Complex* o = out.mutable_data();
-            const auto n = static_cast<std::size_t>(beta.shape(0));
-            {
-              py::gil_scoped_release release;
+            return pairwise(beta, omega, [&](const Real* b, const Real* w, std::size_t n, Complex* o) {
               g.stiffness(b, w, n, o);
-            }
-            return out;
+            });
           },
           py::arg("beta"), py::arg("omega"), "k_G(beta [rad/m], omega [rad/s]) [N/m^2], elementwise")
       .def(
           "displacement",
           [](const GroundUnderTrack& g, const RealArray& beta, const RealArray& omega, Real y) {
-            same_length(beta, omega);
-            py::array_t<Complex> out(beta.shape(0));
-            const Real* b = beta.data();
-            const Real* w = omega.data();
-            Complex* o = out.mutable_data();
-            const auto n = static_cast<std::size_t>(beta.shape(0));
-            {
-              py::gil_scoped_release release;
+            return pairwise(beta, omega, [&](const Real* b, const Real* w, std::size_t n, Complex* o) {
               g.displacement(b, w, n, y, o);
-            }
-            return out;
+            });
           },
           py::arg("beta"), py::arg("omega"), py::arg("y"), "H(beta, y, omega) per unit line force, elementwise");
 
@@ -183,17 +183,9 @@ void register_track(py::module_& m) {
       .def(
           "ground_displacement",
           [](const MovingLoad& ml, const RealArray& beta, const RealArray& omega, Real y) {
-            same_length(beta, omega);
-            const auto n = static_cast<std::size_t>(beta.shape(0));
-            py::array_t<Complex> out(n);
-            const Real* b = beta.data();
-            const Real* w = omega.data();
-            Complex* o = out.mutable_data();
-            {
-              py::gil_scoped_release release;
+            return pairwise(beta, omega, [&](const Real* b, const Real* w, std::size_t n, Complex* o) {
               ml.coupling().ground_displacement(b, w, n, y, o);
-            }
-            return out;
+            });
           },
           py::arg("beta"), py::arg("omega"), py::arg("y"), "U = T_G H [m^2/N] at pairs (beta, omega), offset y [m]")
       .def(
