@@ -27,6 +27,11 @@ if(SKBUILD)
   file(GLOB RAILVIB_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
   pybind11_add_module(_core ${RAILVIB_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE railvib)
+  # Optional: load frequencies in parallel when a caller asks for threads > 1.
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(_core PRIVATE OpenMP::OpenMP_CXX)
+  endif()
   install(TARGETS _core DESTINATION railvib)
 endif()
 

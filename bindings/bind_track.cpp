@@ -1,5 +1,6 @@
 // Bindings of the track, its ground and the moving-load integrals: thin, keyword arguments,
 // GIL released around the C++ work, numpy arrays in and out.
+#include <exception>
 #include <memory>
 #include <optional>
 #include <tuple>
@@ -81,7 +82,7 @@ IntegrationOptions options_from(Real tolerance, std::optional<Real> step, std::o
 struct Reports {
   std::vector<Real> step, range, scale, step_error, range_error;
   std::vector<std::size_t> size;
-  std::vector<bool> converged;
+  std::vector<char> converged;  // not vector<bool>: threads write neighbouring elements
   explicit Reports(std::size_t n) : step(n), range(n), scale(n), step_error(n), range_error(n), size(n), converged(n) {}
   void set(std::size_t i, const IntegrationReport& r) {
     step[i] = r.grid.step;
@@ -100,15 +101,18 @@ struct Reports {
     d["scale"] = py::array_t<Real>(scale.size(), scale.data());
     d["step_error"] = py::array_t<Real>(step_error.size(), step_error.data());
     d["range_error"] = py::array_t<Real>(range_error.size(), range_error.data());
-    d["converged"] = py::cast(converged);
+    d["converged"] = py::cast(std::vector<bool>(converged.begin(), converged.end()));
     return d;
   }
 };
 
-// Receptances at points for each load frequency: values and errors (n_Omega, n_xi).
+// Receptances at points for each load frequency: values and errors (n_Omega, n_xi). With
+// threads > 1 (and OpenMP) the frequencies run in parallel: the engine's calls are const and
+// allocate their own scratch, but the ground's methods must then be safe to call concurrently.
 template <class Call>
-py::tuple at_points(const RealArray& Omega, const RealArray& xi, Call call) {
+py::tuple at_points(const RealArray& Omega, const RealArray& xi, int threads, Call call) {
   const std::size_t nw = length_of(Omega, "Omega"), nx = length_of(xi, "xi");
+  if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   py::array_t<Complex> values({nw, nx});
   py::array_t<Real> errors({nw, nx});
   Reports reports(nw);
@@ -118,7 +122,19 @@ py::tuple at_points(const RealArray& Omega, const RealArray& xi, Call call) {
   Real* e = errors.mutable_data();
   {
     py::gil_scoped_release release;
-    for (std::size_t i = 0; i < nw; ++i) reports.set(i, call(w[i], x, nx, v + i * nx, e + i * nx));
+    std::exception_ptr failure;
+    const auto count = static_cast<std::ptrdiff_t>(nw);
+#pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
+    for (std::ptrdiff_t i = 0; i < count; ++i) {
+      try {
+        const auto k = static_cast<std::size_t>(i);
+        reports.set(k, call(w[k], x, nx, v + k * nx, e + k * nx));
+      } catch (...) {
+#pragma omp critical(railvib_failure)
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
   }
   return py::make_tuple(values, errors, reports.to_dict());
 }
@@ -204,26 +220,27 @@ void register_track(py::module_& m) {
       .def(
           "rail_receptance",
           [](const MovingLoad& ml, const RealArray& Omega, Real speed, const RealArray& xi, Real tolerance,
-             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size) {
+             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size, int threads) {
             const IntegrationOptions o = options_from(tolerance, step, size, max_size);
-            return at_points(Omega, xi, [&](Real w, const Real* x, std::size_t n, Complex* v, Real* e) {
+            return at_points(Omega, xi, threads, [&](Real w, const Real* x, std::size_t n, Complex* v, Real* e) {
               return ml.rail_receptance(w, speed, x, n, v, e, o);
             });
           },
           py::arg("Omega"), py::arg("speed"), py::arg("xi"), py::arg("tolerance"), py::arg("step") = py::none(),
-          py::arg("size") = py::none(), py::arg("max_size") = std::size_t(1) << 22,
+          py::arg("size") = py::none(), py::arg("max_size") = std::size_t(1) << 22, py::arg("threads") = 1,
           "w_R(xi) [m/N] for load angular frequencies Omega [rad/s] at speed [m/s]: (values, errors, report)")
       .def(
           "ground_receptance",
           [](const MovingLoad& ml, const RealArray& Omega, Real speed, const RealArray& xi, Real y, Real tolerance,
-             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size) {
+             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size, int threads) {
             const IntegrationOptions o = options_from(tolerance, step, size, max_size);
-            return at_points(Omega, xi, [&](Real w, const Real* x, std::size_t n, Complex* v, Real* e) {
+            return at_points(Omega, xi, threads, [&](Real w, const Real* x, std::size_t n, Complex* v, Real* e) {
               return ml.ground_receptance(w, speed, y, x, n, v, e, o);
             });
           },
           py::arg("Omega"), py::arg("speed"), py::arg("xi"), py::arg("y"), py::arg("tolerance"),
           py::arg("step") = py::none(), py::arg("size") = py::none(), py::arg("max_size") = std::size_t(1) << 22,
+          py::arg("threads") = 1,
           "w_G(xi, y) [m/N]: (values, errors, report)")
       .def(
           "rail_line",

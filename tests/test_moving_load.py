@@ -239,6 +239,16 @@ def test_shapes_and_frequency_axis():
     assert both[1, 1] == tg.ground_receptance(20.0, 20.0, 1.0, 0.0)
 
 
+def test_threads_give_the_same_result():
+    # Frequencies in parallel: each has its own rules and scratch, so the results are identical.
+    tg = lighter_on_winkler()
+    f = np.linspace(1.0, 100.0, 12)
+    assert np.array_equal(tg.rail_receptance_matrix(f, 40.0, MK3_CONTACTS, threads=2),
+                          tg.rail_receptance_matrix(f, 40.0, MK3_CONTACTS))
+    with pytest.raises(ValueError, match="threads"):
+        tg.rail_receptance(5.0, 10.0, 0.0, threads=0)
+
+
 def test_bad_input_names_the_parameter():
     tg = lighter_on_winkler()
     with pytest.raises(ValueError, match="speed"):

@@ -150,6 +150,12 @@ class TrackGround:
         return freq, speed
 
     @staticmethod
+    def _threads(threads) -> int:
+        if isinstance(threads, bool) or int(threads) != threads or threads < 1:
+            raise ValueError(f"threads must be an integer >= 1, got {threads!r}")
+        return int(threads)
+
+    @staticmethod
     def _grid(tolerance, grid):
         tolerance = finite_number("tolerance", tolerance, minimum=0.0, minimum_inclusive=False)
         if grid is None:
@@ -176,7 +182,7 @@ class TrackGround:
         return result if full_output else result.values
 
     def rail_receptance(self, frequency, speed, x, *, tolerance: float = DEFAULT_TOLERANCE,
-                        grid: Optional[WavenumberGrid] = None, full_output: bool = False):
+                        grid: Optional[WavenumberGrid] = None, full_output: bool = False, threads: int = 1):
         """w_R(xi = x): rail displacement per unit moving load [m/N].
 
         frequency: load frequency f [Hz] >= 0 (0: a moving constant load), a number or a 1D
@@ -184,18 +190,21 @@ class TrackGround:
         shape. Returns a complex array of shape ``frequency.shape + x.shape``, or with
         ``full_output=True`` a :class:`MovingLoadResult` with the error estimate. tolerance:
         target error relative to the largest |w| (including the one under the load); grid: a
-        :class:`WavenumberGrid` to use instead of the automatic one.
+        :class:`WavenumberGrid` to use instead of the automatic one; threads: load frequencies
+        computed in parallel (the ground's engine must allow concurrent calls; the Winkler bed
+        does).
         """
         freq, speed = self._load(frequency, speed)
         xi = finite_array("x [m]", x)
         kw = self._grid(tolerance, grid)
         values, errors, report = self._engine.rail_receptance(
-            Omega=np.atleast_1d(angular_frequency(freq)), speed=speed, xi=xi.ravel(), **kw)
+            Omega=np.atleast_1d(angular_frequency(freq)), speed=speed, xi=xi.ravel(), threads=self._threads(threads),
+            **kw)
         return self._result(freq, xi.shape, values, errors, report, full_output, "rail_receptance",
                             grid is not None)
 
     def ground_receptance(self, frequency, speed, x, y, *, tolerance: float = DEFAULT_TOLERANCE,
-                          grid: Optional[WavenumberGrid] = None, full_output: bool = False):
+                          grid: Optional[WavenumberGrid] = None, full_output: bool = False, threads: int = 1):
         """w_G(xi = x, y): ground-surface displacement per unit moving rail load [m/N].
 
         As :meth:`rail_receptance`, with y the lateral offset from the track centreline [m];
@@ -213,14 +222,14 @@ class TrackGround:
             where = np.flatnonzero(flat_y == offset)
             v, e, report = self._engine.ground_receptance(
                 Omega=np.atleast_1d(angular_frequency(freq)), speed=speed,
-                xi=np.ascontiguousarray(flat_x[where]), y=float(offset), **kw)
+                xi=np.ascontiguousarray(flat_x[where]), y=float(offset), threads=self._threads(threads), **kw)
             values[:, where], errors[:, where] = v, e
             merged = report if merged is None else _merge_reports(merged, report)
         return self._result(freq, xi.shape, values, errors, merged, full_output, "ground_receptance",
                             grid is not None)
 
     def rail_receptance_matrix(self, frequency, speed, positions, *, tolerance: float = DEFAULT_TOLERANCE,
-                               grid: Optional[WavenumberGrid] = None):
+                               grid: Optional[WavenumberGrid] = None, threads: int = 1):
         """The rail receptance matrix at the wheel-rail contacts (paper Eq. 12-15) [m/N].
 
         positions: a_j [m] of the contacts at t = 0 (the leading one has the largest a).
@@ -231,7 +240,7 @@ class TrackGround:
         if a.ndim != 1 or a.size == 0:
             raise ValueError("positions must be a non-empty 1D array [m]")
         distances, index = np.unique(a[:, None] - a[None, :], return_inverse=True)
-        values = self.rail_receptance(frequency, speed, distances, tolerance=tolerance, grid=grid)
+        values = self.rail_receptance(frequency, speed, distances, tolerance=tolerance, grid=grid, threads=threads)
         return values[..., index.reshape(a.size, a.size)]
 
     def _line(self, call, frequency, speed, half_length, spacing, tolerance, grid, what):

@@ -468,7 +468,7 @@ inline void fft_line(const Rule& r, const TailFit& tail, Eigen::FFT<Real>& fft, 
   }
 }
 
-/// What one evaluation of the rules gives: the response scale and the step error.
+/// What one evaluation of the rules gives: the response scale, the step error and the tail error.
 struct Measured {
   Real scale;
   Real step_error;
@@ -476,7 +476,7 @@ struct Measured {
 };
 
 /// @brief The adaptive loop shared by points and lines. `measure(fine, coarse)` forms the
-/// outputs of both rules, keeps those of the fine one, and returns scale and step error.
+/// outputs of both rules, keeps those of the fine one, and returns what it measured.
 template <class Measure>
 IntegrationReport integrate(const Integrand& F, const Features& features, WavenumberGrid start, bool adapt,
                             const IntegrationOptions& options, Measure&& measure) {
