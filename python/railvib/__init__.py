@@ -13,13 +13,19 @@ from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarnin
 from .roughness import RoughnessSpectrum
 from .suspensions import HystereticSpring, ParallelSpringDamper, SpringWithSeriesDamper
 from .third_octave_bands import ThirdOctaveBands
+from .track_ground import ConvergenceWarning, MovingLoadResult, ResponseLine, TrackGround, WavenumberGrid
+from .track_models import BallastedTrack, Beam, Mass, SlabTrack, Spring, TrackStack
 from .train import Train
 from .vehicle_models import BogieVehicle, FreightBogieVehicle, MatrixVehicle, SingleAxleVehicle, TwoAxleWagon
+from .winkler import WinklerFoundation
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "BallastedTrack",
+    "Beam",
     "BogieVehicle",
+    "ConvergenceWarning",
     "DispersionCurves",
     "FreightBogieVehicle",
     "HalfSpace",
@@ -27,15 +33,24 @@ __all__ = [
     "HystereticSpring",
     "Layer",
     "LayeredGround",
+    "Mass",
     "MatrixVehicle",
+    "MovingLoadResult",
     "ParallelSpringDamper",
+    "ResponseLine",
     "RoughnessSpectrum",
     "SingleAxleVehicle",
     "SingularPointWarning",
+    "SlabTrack",
+    "Spring",
     "SpringWithSeriesDamper",
     "ThirdOctaveBands",
+    "TrackGround",
+    "TrackStack",
     "Train",
     "TwoAxleWagon",
+    "WavenumberGrid",
+    "WinklerFoundation",
     "dispersion_curves",
     "presets",
     "rayleigh_wave_speed",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from .grounds import GROUNDS
 from .vehicles import VEHICLES
+from .tracks import TRACKS
 
 
 def _lookup(kind: str, table: dict, name: str):
@@ -28,8 +29,14 @@ def roughness(name: str, **options):
     from ..roughness import preset
     return preset(name, **options)
 
+def track(name: str):
+    """A track preset by name: ``sheng2004_lighter`` (paper Table 3), ``sheng2004_heavier``
+    (Table 4), ``sheng2004_slab`` (Table 6)."""
+    return _lookup("track", TRACKS, name)
+
 
 def names() -> dict:
     """The preset names of every kind."""
     from .roughness import ROUGHNESS
-    return {"grounds": sorted(GROUNDS), "vehicles": sorted(VEHICLES), "roughness": sorted(ROUGHNESS)}
+    return {"grounds": sorted(GROUNDS), "tracks": sorted(TRACKS), "vehicles": sorted(VEHICLES),
+            "roughness": sorted(ROUGHNESS)}
