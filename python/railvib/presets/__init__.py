@@ -29,6 +29,7 @@ def roughness(name: str, **options):
     from ..roughness import preset
     return preset(name, **options)
 
+
 def track(name: str):
     """A track preset by name: ``sheng2004_lighter`` (paper Table 3), ``sheng2004_heavier``
     (Table 4), ``sheng2004_slab`` (Table 6)."""
