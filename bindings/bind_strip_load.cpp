@@ -1,0 +1,144 @@
+// Bindings of the integrals across the track width and of the grounds under a track: thin,
+// keyword arguments, GIL released around the C++ work, numpy arrays in and out.
+#include <memory>
+#include <string>
+#include <typeinfo>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "railvib/ground/ground_under_track.hpp"
+#include "railvib/ground/layered_ground_under_track.hpp"
+#include "railvib/ground/strip_load_integrals.hpp"
+#include "railvib/ground/winkler_foundation.hpp"
+
+namespace py = pybind11;
+using railvib::Complex;
+using railvib::Real;
+using namespace railvib::ground;
+
+namespace {
+
+using RealArray = py::array_t<Real, py::array::c_style | py::array::forcecast>;
+
+std::size_t length_of(const RealArray& a, const char* name) {
+  if (a.ndim() != 1) throw std::invalid_argument(std::string(name) + " must be a 1D array");
+  return static_cast<std::size_t>(a.shape(0));
+}
+
+template <class T>
+bool registered() {
+  return py::detail::get_type_info(typeid(T)) != nullptr;
+}
+
+// GroundUnderTrack and WinklerFoundation are bound by whichever binding file registers
+// first (the track's bindings use them too); the definitions are the same.
+void register_ground_under_track(py::module_& m) {
+  if (!registered<GroundUnderTrack>()) {
+    py::class_<GroundUnderTrack, std::shared_ptr<GroundUnderTrack>>(m, "GroundUnderTrack")
+        .def(
+            "stiffness",
+            [](const GroundUnderTrack& g, const RealArray& beta, const RealArray& omega) {
+              const std::size_t n = length_of(beta, "beta");
+              if (length_of(omega, "omega") != n) throw std::invalid_argument("beta and omega must be equally long");
+              py::array_t<Complex> out(static_cast<py::ssize_t>(n));
+              const Real* b = beta.data();
+              const Real* w = omega.data();
+              Complex* o = out.mutable_data();
+              {
+                py::gil_scoped_release release;
+                g.stiffness(b, w, n, o);
+              }
+              return out;
+            },
+            py::arg("beta"), py::arg("omega"), "k_G(beta [rad/m], omega [rad/s]) [N/m^2], elementwise")
+        .def(
+            "displacement",
+            [](const GroundUnderTrack& g, const RealArray& beta, const RealArray& omega, Real y) {
+              const std::size_t n = length_of(beta, "beta");
+              if (length_of(omega, "omega") != n) throw std::invalid_argument("beta and omega must be equally long");
+              py::array_t<Complex> out(static_cast<py::ssize_t>(n));
+              const Real* b = beta.data();
+              const Real* w = omega.data();
+              Complex* o = out.mutable_data();
+              {
+                py::gil_scoped_release release;
+                g.displacement(b, w, n, y, o);
+              }
+              return out;
+            },
+            py::arg("beta"), py::arg("omega"), py::arg("y"), "H(beta, y, omega) per unit line force, elementwise");
+  }
+  if (!registered<WinklerFoundation>()) {
+    py::class_<WinklerFoundation, GroundUnderTrack, std::shared_ptr<WinklerFoundation>>(m, "WinklerFoundation")
+        .def(py::init<Real, Real>(), py::arg("stiffness"), py::arg("damping"),
+             "stiffness [N/m^2] > 0, damping [N s/m^2] >= 0: k_G = stiffness + i omega damping");
+  }
+}
+
+}  // namespace
+
+void register_strip_load(py::module_& m) {
+  register_ground_under_track(m);
+
+  py::class_<LayeredGroundUnderTrack, GroundUnderTrack, std::shared_ptr<LayeredGroundUnderTrack>>(
+      m, "LayeredGroundUnderTrack")
+      .def(py::init<LayeredGround, Real, Real>(), py::arg("ground"), py::arg("half_width"), py::arg("tolerance"),
+           "a LayeredGround under a track of contact half-width b [m]; tolerance: relative accuracy of H")
+      .def(
+          "displacement_with_error",
+          [](const LayeredGroundUnderTrack& g, const RealArray& beta, const RealArray& omega, Real y) {
+            const std::size_t n = length_of(beta, "beta");
+            if (length_of(omega, "omega") != n) throw std::invalid_argument("beta and omega must be equally long");
+            py::array_t<Complex> out(static_cast<py::ssize_t>(n));
+            py::array_t<Real> error(static_cast<py::ssize_t>(n));
+            const Real* b = beta.data();
+            const Real* w = omega.data();
+            Complex* o = out.mutable_data();
+            Real* e = error.mutable_data();
+            {
+              py::gil_scoped_release release;
+              g.displacement(b, w, n, y, o, e);
+            }
+            return py::make_tuple(out, error);
+          },
+          py::arg("beta"), py::arg("omega"), py::arg("y"), "(H [m^2/N], error bound [m^2/N]) at pairs");
+
+  py::class_<StripLoadIntegrals>(m, "StripLoadIntegrals")
+      .def(py::init<LayeredGround, Real, Real, Real>(), py::arg("ground"), py::arg("omega"), py::arg("half_width"),
+           py::arg("tolerance"), "H(beta, y, omega) at one omega [rad/s], track contact half-width b [m]")
+      .def(
+          "evaluate",
+          [](const StripLoadIntegrals& s, const RealArray& beta, const RealArray& offsets) {
+            const std::size_t nb = length_of(beta, "beta"), ny = length_of(offsets, "offsets");
+            py::array_t<Complex> H({static_cast<py::ssize_t>(nb), static_cast<py::ssize_t>(ny)});
+            py::array_t<Real> error(static_cast<py::ssize_t>(nb));
+            py::array_t<std::size_t> panels(static_cast<py::ssize_t>(nb));
+            py::array_t<bool> converged(static_cast<py::ssize_t>(nb));
+            const Real* b = beta.data();
+            const Real* y = offsets.data();
+            Complex* h = H.mutable_data();
+            Real* e = error.mutable_data();
+            std::size_t* p = panels.mutable_data();
+            bool* c = converged.mutable_data();
+            {
+              py::gil_scoped_release release;
+              for (std::size_t i = 0; i < nb; ++i) {
+                const StripLoadReport r = s.evaluate(b[i], y, ny, h + i * ny);
+                e[i] = r.error;
+                p[i] = r.panels;
+                c[i] = r.converged;
+              }
+            }
+            return py::make_tuple(H, error, panels, converged);
+          },
+          py::arg("beta"), py::arg("offsets"),
+          "(H (n_beta, n_offsets) [m^2/N], error bound (n_beta,) [m^2/N], panels, converged)")
+      .def("is_singular", &StripLoadIntegrals::is_singular, py::arg("beta"))
+      .def_property_readonly("table_panels", [](const StripLoadIntegrals& s) { return s.table().panel_count(); })
+      .def_property_readonly("table_evaluations", [](const StripLoadIntegrals& s) { return s.table().evaluations(); })
+      .def_property_readonly("table_relative_error", [](const StripLoadIntegrals& s) { return s.table().relative_error(); })
+      .def_property_readonly("table_end", [](const StripLoadIntegrals& s) { return s.table().end(); })
+      .def_property_readonly("table_edges", [](const StripLoadIntegrals& s) { return s.table().edges(); });
+}

@@ -1,0 +1,487 @@
+#pragma once
+/// @file strip_load_integrals.hpp
+/// @brief The integrals across the track width (DESIGN.md 3.2; Sheng, Jones & Petyt 1999):
+/// H(beta, y, omega) for many beta and several offsets y at one omega, with an error bound,
+/// and k_G(beta, omega) = 1 / H(beta, 0, omega).
+///
+/// The track bears on the ground over |y| <= b with a traction uniform across the width. A
+/// line force of 1 N per metre along the track (in the beta domain: 1 N) spread over 2b
+/// transforms in y to sinc(gamma b), sinc(u) = sin(u)/u, so the surface displacement at
+/// offset y is
+///   H(beta, y, omega) = (1/2pi) int G(kappa, omega) sinc(gamma b) exp(i gamma y) d gamma
+///                     = (1/pi) int_0^inf G(sqrt(beta^2 + gamma^2), omega) sinc(gamma b) cos(gamma y) d gamma
+/// (G is even in gamma). Units: G [m^3/N] times d gamma [1/m] gives H in m^2/N: the
+/// (x -> beta)-transformed displacement [m * m] per transformed line force [N/m * m].
+/// k_G = 1 / H(beta, 0, omega) is a stiffness per unit length of track, N/m per m = N/m^2.
+/// H and k_G are even in beta and in y; H(beta, y, -omega) = conj H(beta, y, omega).
+///
+/// Method. G comes from one ComplianceTable per omega (compliance_table.hpp). The gamma axis
+/// is cut into panels whose ends include the images gamma_j = sqrt(kappa_j^2 - beta^2) of
+/// every table edge kappa_j > beta, so that on each panel the integrand is one smooth
+/// polynomial of the table composed with kappa(gamma); panels are also graded as beta 2^k
+/// towards gamma = 0 (kappa(gamma) is singular at gamma = +-i beta, and for the static ground
+/// on a half-space G ~ 1/kappa there), and have end ratio at most 2 beyond gamma = 1/b.
+/// On each panel the non-oscillating amplitude a(gamma) is expanded in Legendre polynomials
+/// from 16 Gauss points, a ~ sum_n c_n P_n(t), and the oscillating factor is integrated
+/// exactly (a Filon-type rule): int_{-1}^{1} P_n(t) exp(i x t) dt = 2 i^n j_n(x), j_n the
+/// spherical Bessel functions. So any offset y costs the same and the rule never samples
+/// the oscillation. Two forms:
+///   gamma < 1/b:  a = G sinc(gamma b), against cos(gamma y);
+///   gamma > 1/b:  sinc(gamma b) cos(gamma y) = [sin((b + y) gamma) + sin((b - y) gamma)] / (2 b gamma),
+///                 a = G / (2 b gamma) (smooth, decaying like 1/gamma^2), against the two sines.
+/// Beyond the table end kappa_T the far-field form G = C / kappa is integrated the same way,
+/// on panels [Gamma, 2 Gamma] added as needed; what is left beyond the last panel is bounded
+/// by int |a| <= |C| / (pi b Gamma_last).
+///
+/// Error control. The error of a panel is estimated from its last two Legendre
+/// coefficients: |int (a - p) w| <= 2h max|a - p| ~ 2h (|c_15| + |c_14|) for any |w| <= 1
+/// (h the half-length), whatever y; form 2 counts twice (two sines). The panel with the
+/// largest estimate is halved (or the tail extended) until
+///   sum of panel estimates + tail bound <= max(tolerance * min_y |H(beta, y)|, E_table, 1e-12 M),
+/// i.e. a relative tolerance on every requested offset, floored by the table's own error
+/// bound E_table = (1/pi) int err_G(kappa) |sinc(gamma b)| d gamma (what the quadrature cannot
+/// improve on) and by the rounding level of the integrand magnitude M = (1/pi) int |a|. The
+/// reported error bound is the sum of the three parts. The table is built to 1e-3 of the
+/// tolerance (at least 1e-12): the table part of the bound is then normally negligible, but
+/// at large offsets, where |H| has decayed by orders of magnitude below M, it is what limits
+/// the relative accuracy, and the bound says so.
+///
+/// Special points. For the static ground on a half-space (omega = 0) G ~ C_0 / kappa as
+/// kappa -> 0: at beta = 0 the integrand behaves as 1/gamma and H is infinite (a static line
+/// load on a half-space has no finite settlement; k_G(beta -> 0) -> 0 like 1/log). There
+/// H = +inf (real) and k_G = 0 are returned without sampling; for beta > 0 the integrand is
+/// finite but peaked on the scale gamma ~ beta, which the beta 2^k grading resolves.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "railvib/ground/compliance_table.hpp"
+#include "railvib/ground/layered_ground.hpp"
+#include "railvib/types.hpp"
+
+namespace railvib::ground {
+
+namespace detail {
+
+/// 16-point Gauss-Legendre rule and its Legendre analysis: c_n = sum_i analysis[n][i] a(t_i)
+/// are the coefficients of the interpolant sum_n c_n P_n through the 16 nodes.
+struct GaussLegendre {
+  static constexpr int size = 16;
+  std::array<Real, size> node{}, weight{};
+  Real analysis[size][size]{};
+  GaussLegendre() {
+    constexpr int n = size;
+    for (int i = 0; i < n; ++i) {
+      Real x = std::cos(pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
+      for (int iteration = 0; iteration < 100; ++iteration) {
+        Real p0 = 1.0, p1 = x;
+        for (int k = 2; k <= n; ++k) {
+          const Real p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (x * p1 - p0) / (x * x - 1.0);
+        const Real step = p1 / dp;
+        x -= step;
+        if (std::abs(step) < 1e-16) break;
+      }
+      node[i] = x;
+      weight[i] = 2.0 / ((1.0 - x * x) * dp * dp);
+    }
+    for (int i = 0; i < n; ++i) {
+      Real legendre[n];
+      legendre[0] = 1.0;
+      legendre[1] = node[i];
+      for (int k = 2; k < n; ++k) legendre[k] = ((2 * k - 1) * node[i] * legendre[k - 1] - (k - 1) * legendre[k - 2]) / k;
+      for (int k = 0; k < n; ++k) analysis[k][i] = 0.5 * (2 * k + 1) * weight[i] * legendre[k];
+    }
+  }
+};
+
+inline const GaussLegendre& gauss_legendre() {
+  static const GaussLegendre rule;
+  return rule;
+}
+
+/// @brief Spherical Bessel functions j_0(x) .. j_{count-1}(x) for x >= 0 into out.
+/// Upward recurrence j_{n+1} = (2n+1)/x j_n - j_{n-1} where it is stable (x > count);
+/// otherwise Miller's downward recurrence from well above count, normalised by whichever
+/// of j_0 = sin x / x and j_1 = sin x / x^2 - cos x / x is larger (they never vanish together);
+/// for x < 1e-4 the two-term series x^n / (2n+1)!! (1 - x^2 / (2 (2n+3))).
+inline void spherical_bessel_j(Real x, int count, Real* out) {
+  if (x < 1e-4) {
+    Real power = 1.0;  // x^n / (2n+1)!!
+    for (int n = 0; n < count; ++n) {
+      out[n] = power * (1.0 - x * x / (2.0 * (2 * n + 3)));
+      power *= x / (2 * n + 3);
+    }
+    return;
+  }
+  const Real s = std::sin(x), c = std::cos(x);
+  const Real j0 = s / x, j1 = s / (x * x) - c / x;
+  if (x > count) {
+    out[0] = j0;
+    if (count > 1) out[1] = j1;
+    const Real inverse = 1.0 / x;
+    for (int n = 1; n + 1 < count; ++n) out[n + 1] = (2 * n + 1) * inverse * out[n] - out[n - 1];
+    return;
+  }
+  const int top = count + 24 + static_cast<int>(x);
+  const Real inverse = 1.0 / x;
+  Real next = 0.0, current = 1e-280;
+  for (int n = top; n > 0; --n) {
+    const Real previous = (2 * n + 1) * inverse * current - next;  // j_{n-1}
+    next = current;
+    current = previous;
+    if (n - 1 < count) out[n - 1] = current;
+    if (std::abs(current) > 1e250) {  // rescale everything kept so far
+      next *= 1e-250;
+      current *= 1e-250;
+      for (int k = std::max(n - 1, 0); k < count; ++k) out[k] *= 1e-250;
+    }
+  }
+  const Real scale = std::abs(j0) >= std::abs(j1) ? j0 / out[0] : j1 / out[1];
+  for (int n = 0; n < count; ++n) out[n] *= scale;
+}
+
+/// sin(u)/u, exact near 0.
+inline Real sinc(Real u) {
+  if (std::abs(u) < 1e-4) return 1.0 - u * u / 6.0;
+  return std::sin(u) / u;
+}
+
+}  // namespace detail
+
+/// @brief What one evaluation at one beta did.
+struct StripLoadReport {
+  Real error = 0.0;         ///< bound on |H - H_exact| [m^2/N], the same for every offset
+  std::size_t panels = 0;   ///< gamma panels used
+  bool converged = true;    ///< false if the panel limit stopped the refinement
+};
+
+/// @brief H(beta, y, omega) and k_G(beta, omega) of a layered ground at one omega.
+///
+/// Thread-safe: evaluate() is const and allocates its own scratch. The ground is copied.
+class StripLoadIntegrals {
+ public:
+  /// Panels per beta beyond which the refinement stops (reported as not converged).
+  static constexpr std::size_t max_panels = 20000;
+
+  /// @param ground the layered ground (copied)
+  /// @param omega angular frequency [rad/s], any sign, finite
+  /// @param half_width b [m], > 0: the track bears on |y| <= b (paper's contact width = 2b)
+  /// @param tolerance relative accuracy sought for every H(beta, y), in (0, 0.1]; below ~1e-11
+  /// the rounding of G sets the floor and the returned bound says what was reached
+  /// @throws std::invalid_argument naming the offending parameter
+  StripLoadIntegrals(LayeredGround ground, Real omega, Real half_width, Real tolerance)
+      : ground_(std::move(ground)),
+        omega_(checked_(omega, "omega [rad/s]")),
+        half_width_(half_width),
+        tolerance_(tolerance),
+        table_(ground_, std::abs(omega), std::max(1e-12, std::min(1e-2, 1e-3 * checked_tolerance_(tolerance)))) {
+    if (!std::isfinite(half_width) || half_width <= 0.0)
+      throw std::invalid_argument("half_width [m] must be finite and > 0, got " + std::to_string(half_width));
+  }
+
+  Real omega() const { return omega_; }
+  Real half_width() const { return half_width_; }
+  Real tolerance() const { return tolerance_; }
+  /// The kappa-table of G at |omega| (conjugated for omega < 0).
+  const ComplianceTable& table() const { return table_; }
+
+  /// @brief True at beta = 0 for the static ground on a half-space: H = inf, k_G = 0.
+  bool is_singular(Real beta) const { return table_.scaled() && beta == 0.0; }
+
+  /// @brief H(beta, offsets[j], omega) [m^2/N] into H[j], j < n_offsets.
+  /// @param beta wavenumber along the track [rad/m], finite (H is even in beta)
+  /// @param offsets distances from the track centre line [m], finite (H is even in y)
+  /// @return the error bound and the work done
+  StripLoadReport evaluate(Real beta, const Real* offsets, std::size_t n_offsets, Complex* H) const {
+    checked_(beta, "beta [rad/m]");
+    std::vector<Real> y(n_offsets);
+    for (std::size_t j = 0; j < n_offsets; ++j) y[j] = std::abs(checked_(offsets[j], "y [m]"));
+    beta = std::abs(beta);
+    StripLoadReport report;
+    if (is_singular(beta)) {
+      for (std::size_t j = 0; j < n_offsets; ++j) H[j] = Complex(std::numeric_limits<Real>::infinity(), 0.0);
+      return report;
+    }
+    if (n_offsets == 0) return report;
+    Work work{beta, y, {}, {}};
+    initial_panels_(work);
+    refine_(work, report);
+    // Exact sums of the final panels (the running sums only steered the refinement).
+    std::vector<Complex> total(n_offsets, Complex(0.0));
+    Real quadrature = work.tail_bound, table_part = 0.0;
+    for (std::size_t p = 0; p < work.panels.size(); ++p) {
+      quadrature += work.panels[p].error;
+      table_part += work.panels[p].table_error;
+      for (std::size_t j = 0; j < n_offsets; ++j) total[j] += work.contributions[p * n_offsets + j];
+    }
+    const bool conjugate = omega_ < 0.0;
+    for (std::size_t j = 0; j < n_offsets; ++j) H[j] = conjugate ? std::conj(total[j]) : total[j];
+    report.error = quadrature + table_part;
+    report.panels = work.panels.size();
+    return report;
+  }
+
+  /// @brief k_G(beta, omega) = 1 / H(beta, 0, omega) [N/m^2]; 0 at the singular point.
+  /// @param error if not null, receives a bound on |k_G - k_G exact| [N/m^2]
+  Complex stiffness(Real beta, Real* error = nullptr) const {
+    const Real zero = 0.0;
+    Complex h;
+    const StripLoadReport r = evaluate(beta, &zero, 1, &h);
+    if (std::isinf(h.real())) {
+      if (error) *error = 0.0;
+      return Complex(0.0, 0.0);
+    }
+    if (error) *error = r.error / std::max(std::abs(h) * (std::abs(h) - r.error), std::numeric_limits<Real>::min());
+    return 1.0 / h;
+  }
+
+ private:
+  struct Panel {
+    Real lo, hi;
+    std::ptrdiff_t source;  // table panel, or -1 for the far-field form C / kappa
+    bool sinc_form;         // form 1 (a = G sinc, cos weight) or form 2 (a = G / (2 b gamma), sines)
+    Real error = 0.0, table_error = 0.0, magnitude = 0.0;
+  };
+  struct Work {
+    Real beta;
+    std::vector<Real> y;
+    std::vector<Panel> panels;
+    std::vector<Complex> contributions;  // panels.size() x y.size()
+    Real tail_start = 0.0, tail_bound = 0.0;
+  };
+
+  static Real checked_(Real value, const char* name) {
+    if (!std::isfinite(value)) throw std::invalid_argument(std::string(name) + " must be finite, got " + std::to_string(value));
+    return value;
+  }
+  static Real checked_tolerance_(Real tolerance) {
+    if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance <= 0.1))
+      throw std::invalid_argument("tolerance must be in (0, 0.1], got " + std::to_string(tolerance));
+    return tolerance;
+  }
+
+  Real gamma_table_end_(Real beta) const {
+    const Real kt = table_.end();
+    return beta < kt ? std::sqrt((kt - beta) * (kt + beta)) : 0.0;
+  }
+
+  Panel make_panel_(const Work& w, Real lo, Real hi) const {
+    Panel p{lo, hi, -1, false};
+    const Real mid = 0.5 * (lo + hi);
+    if (mid < gamma_table_end_(w.beta)) p.source = static_cast<std::ptrdiff_t>(table_.panel_of(std::hypot(w.beta, mid)));
+    p.sinc_form = mid * half_width_ < 1.0;
+    return p;
+  }
+
+  void initial_panels_(Work& w) const {
+    const Real beta = w.beta, b = half_width_, gt = gamma_table_end_(beta);
+    std::vector<Real> s{0.0, 1.0 / b};
+    Real first_mapped = std::numeric_limits<Real>::infinity();
+    for (Real k : table_.edges())
+      if (k > beta) {
+        const Real g = std::sqrt((k - beta) * (k + beta));
+        s.push_back(g);
+        first_mapped = std::min(first_mapped, g);
+      }
+    const Real end = 2.0 * std::max({gt, 1.0 / b, beta});
+    if (beta > 0.0)
+      for (Real g = beta; g < std::min(first_mapped, end); g *= 2.0) s.push_back(g);
+    s.push_back(end);
+    std::sort(s.begin(), s.end());
+    std::vector<Real> edges{0.0};
+    for (Real g : s) {
+      if (g <= edges.back() * (1.0 + 1e-13)) continue;
+      // End ratio at most 2 away from 0 (the amplitude varies on the scale of gamma there).
+      while (edges.back() > 0.0 && g > 2.0 * edges.back() * (1.0 + 1e-13)) edges.push_back(2.0 * edges.back());
+      edges.push_back(g);
+    }
+    for (std::size_t i = 0; i + 1 < edges.size(); ++i) add_panel_(w, make_panel_(w, edges[i], edges[i + 1]));
+    w.tail_start = edges.back();
+    w.tail_bound = tail_bound_(w, w.tail_start);
+  }
+
+  // Bound on what lies beyond gamma (in the far-field region, a = C r(gamma) sin(lambda gamma)
+  // summed over lambda = b + y, |b - y|, r = 1 / (2 b gamma kappa) real, positive, decreasing):
+  // |int_gamma^inf r sin(lambda .)| <= min(int r, 2 r(gamma) / lambda) (Bonnet's mean value
+  // theorem), with int r <= 1 / (2 b gamma); the worst offset counts. Plus the far-field
+  // form's own relative error times int |a|.
+  Real tail_bound_(const Work& w, Real gamma) const {
+    const Real b = half_width_, C = std::abs(table_.tail_constant());
+    const Real kappa = std::sqrt(w.beta * w.beta + gamma * gamma);
+    const Real plain = 1.0 / (2.0 * b * gamma);
+    Real worst = 0.0;
+    for (const Real y : w.y) {
+      Real sum = 0.0;
+      for (const Real lambda : {b + y, std::abs(b - y)})
+        if (lambda > 0.0) sum += std::min(plain, 1.0 / (b * lambda * gamma * kappa));
+      worst = std::max(worst, sum);
+    }
+    return C / pi * (worst + table_.tail_relative_error() * 2.0 * plain);
+  }
+
+  // Evaluates panel p (its amplitude, Legendre coefficients, error and contributions) and
+  // stores it at index `slot` (appending if slot == panels.size()).
+  void add_panel_(Work& w, Panel p, std::size_t slot = std::numeric_limits<std::size_t>::max()) const {
+    constexpr int n = detail::GaussLegendre::size;
+    using Nodes = Eigen::Array<Real, n, 1>;
+    const auto& rule = detail::gauss_legendre();
+    const Real b = half_width_, h = 0.5 * (p.hi - p.lo), m = 0.5 * (p.hi + p.lo);
+    const Complex C = table_.tail_constant();
+    const Nodes g = m + h * Eigen::Map<const Nodes>(rule.node.data());
+    const Nodes weight = Eigen::Map<const Nodes>(rule.weight.data());
+    const Nodes kappa = (w.beta * w.beta + g * g).sqrt();
+    Nodes re, im, error_G;
+    if (p.source >= 0) {
+      const auto i = static_cast<std::size_t>(p.source);
+      table_.compliance_in(i, kappa, re, im);
+      error_G = Nodes::Constant(table_.error_in(i, 1.0));
+      if (table_.scaled()) error_G /= kappa;
+    } else {
+      re = C.real() / kappa;
+      im = C.imag() / kappa;
+      error_G = table_.tail_relative_error() * std::abs(C) / kappa;
+    }
+    Nodes factor, weight_bound;  // a = G * factor; |sinc(gamma b) cos(gamma y)| <= weight_bound
+    if (p.sinc_form) {
+      const Nodes u = g * b;
+      factor = (u.abs() < 1e-4).select(1.0 - u * u / 6.0, u.sin() / u);
+      weight_bound = factor.abs();
+    } else {
+      factor = 1.0 / (2.0 * b * g);
+      weight_bound = 2.0 * factor;
+    }
+    Eigen::Matrix<Real, n, 2> amplitude;
+    amplitude.col(0) = (re * factor).matrix();
+    amplitude.col(1) = (im * factor).matrix();
+    const Eigen::Map<const Eigen::Matrix<Real, n, n, Eigen::RowMajor>> analysis(&rule.analysis[0][0]);
+    const Eigen::Matrix<Real, n, 2> c2 = analysis.lazyProduct(amplitude);  // small: no GEMM
+    std::array<Complex, n> c;
+    for (int k = 0; k < n; ++k) c[k] = Complex(c2(k, 0), c2(k, 1));
+
+    const Real forms = p.sinc_form ? 1.0 : 2.0;
+    p.error = forms / pi * 2.0 * h * (std::abs(c[n - 1]) + std::abs(c[n - 2]));
+    p.magnitude = forms / pi * h * (weight * amplitude.rowwise().norm().array()).sum();
+    p.table_error = h / pi * (weight * error_G * weight_bound).sum();
+
+    const std::size_t ny = w.y.size();
+    if (slot >= w.panels.size()) {
+      slot = w.panels.size();
+      w.panels.push_back(p);
+      w.contributions.resize(w.contributions.size() + ny);
+    } else {
+      w.panels[slot] = p;
+    }
+    std::array<Real, n> j;
+    // sum_n c_n int_{-1}^{1} P_n(t) f(m + h t) dt with f = cos(y .) or sin(lambda .):
+    // int P_n cos(x t) = 2 (-1)^(n/2) j_n(x) (n even), int P_n sin(x t) = 2 (-1)^((n-1)/2) j_n(x) (n odd).
+    const auto moments = [&](Real x, Complex& even, Complex& odd) {
+      detail::spherical_bessel_j(x, n, j.data());
+      even = odd = 0.0;
+      for (int k = 0; k < n; k += 2) even += ((k / 2) % 2 ? -2.0 : 2.0) * j[k] * c[k];
+      for (int k = 1; k < n; k += 2) odd += (((k - 1) / 2) % 2 ? -2.0 : 2.0) * j[k] * c[k];
+    };
+    // Phases at the panel centre: sin((b +- y) m) and cos((b +- y) m) from those of b m and y m.
+    const Real sb = std::sin(b * m), cb = std::cos(b * m);
+    for (std::size_t q = 0; q < ny; ++q) {
+      Complex even, odd, sum = 0.0;
+      const Real y = w.y[q];
+      const Real sy = y == 0.0 ? 0.0 : std::sin(y * m), cy = y == 0.0 ? 1.0 : std::cos(y * m);
+      if (p.sinc_form) {
+        // cos(y (m + h t)) = cos(y m) cos(y h t) - sin(y m) sin(y h t)
+        moments(y * h, even, odd);
+        sum = cy * even - sy * odd;
+      } else if (y == 0.0) {
+        moments(b * h, even, odd);  // both sines are sin(b gamma)
+        sum = 2.0 * (sb * even + cb * odd);
+      } else {
+        // sin(l (m + h t)) = sin(l m) cos(l h t) + cos(l m) sin(l h t), l = b + y and b - y
+        moments((b + y) * h, even, odd);
+        sum = (sb * cy + cb * sy) * even + (cb * cy - sb * sy) * odd;
+        if (y != b) {
+          // sin((b - y)(m + h t)) with b - y = sign l: sin((b - y) m) cos(l h t) + sign cos((b - y) m) sin(l h t)
+          const Real sign = b > y ? 1.0 : -1.0;
+          moments(std::abs(b - y) * h, even, odd);
+          sum += (sb * cy - cb * sy) * even + sign * (cb * cy + sb * sy) * odd;
+        }
+      }
+      w.contributions[slot * ny + q] = h / pi * sum;
+    }
+  }
+
+  void refine_(Work& w, StripLoadReport& report) const {
+    const std::size_t ny = w.y.size();
+    std::vector<Complex> H(ny, Complex(0.0));
+    Real quadrature = 0.0, table_part = 0.0, magnitude = 0.0;
+    std::priority_queue<std::pair<Real, std::size_t>> worst;
+    for (std::size_t p = 0; p < w.panels.size(); ++p) {
+      quadrature += w.panels[p].error;
+      table_part += w.panels[p].table_error;
+      magnitude += w.panels[p].magnitude;
+      worst.emplace(w.panels[p].error, p);
+      for (std::size_t q = 0; q < ny; ++q) H[q] += w.contributions[p * ny + q];
+    }
+    const auto account = [&](std::size_t p, Real sign) {
+      quadrature += sign * w.panels[p].error;
+      table_part += sign * w.panels[p].table_error;
+      magnitude += sign * w.panels[p].magnitude;
+      for (std::size_t q = 0; q < ny; ++q) H[q] += sign * w.contributions[p * ny + q];
+    };
+    for (;;) {
+      Real smallest = std::numeric_limits<Real>::infinity();
+      for (const Complex& v : H) smallest = std::min(smallest, std::abs(v));
+      const Real target = std::max({tolerance_ * smallest, table_part, floor_ * magnitude});
+      if (quadrature + w.tail_bound <= target) return;
+      if (w.panels.size() >= max_panels) {
+        report.converged = false;
+        return;
+      }
+      if (worst.empty() || w.tail_bound >= worst.top().first) {
+        const Real lo = w.tail_start;
+        w.tail_start = 2.0 * lo;
+        w.tail_bound = tail_bound_(w, w.tail_start);
+        add_panel_(w, make_panel_(w, lo, w.tail_start));
+        const std::size_t p = w.panels.size() - 1;
+        account(p, 1.0);
+        worst.emplace(w.panels[p].error, p);
+        continue;
+      }
+      const std::size_t p = worst.top().second;
+      worst.pop();
+      const Panel parent = w.panels[p];
+      account(p, -1.0);
+      const Real mid = 0.5 * (parent.lo + parent.hi);
+      Panel left = parent, right = parent;
+      left.hi = mid;
+      right.lo = mid;
+      add_panel_(w, left, p);
+      add_panel_(w, right);
+      const std::size_t r = w.panels.size() - 1;
+      account(p, 1.0);
+      account(r, 1.0);
+      worst.emplace(w.panels[p].error, p);
+      worst.emplace(w.panels[r].error, r);
+    }
+  }
+
+  LayeredGround ground_;
+  Real omega_, half_width_, tolerance_;
+  ComplianceTable table_;
+  // Absolute floor of the target, relative to M: offsets where |H| < 1e-4 M (80 dB below
+  // the magnitude of the integrand) get an absolute accuracy tolerance * 1e-4 * M, never
+  // finer than the rounding level 1e-12 M.
+  Real floor_ = std::max(1e-12, 1e-4 * tolerance_);
+};
+
+}  // namespace railvib::ground

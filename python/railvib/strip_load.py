@@ -1,0 +1,165 @@
+"""The integrals across the track width: H(beta, y, omega) and k_G(beta, omega).
+
+The track bears on the ground over ``|y| <= b`` (``b = half_width``; the paper's "contact
+width" is ``2b``) with a traction uniform across the width (Sheng, Jones & Petyt 1999;
+DESIGN.md 3.2). Per unit line force along the track,
+
+    H(beta, y, omega) = (1/2 pi) int G(kappa, omega) sinc(gamma b) exp(i gamma y) d gamma
+                      = (1/pi) int_0^inf G(sqrt(beta^2 + gamma^2), omega) sinc(gamma b) cos(gamma y) d gamma
+
+with ``sinc(u) = sin(u)/u``, is the ground-surface displacement at offset ``y`` in the
+``beta`` (along-track wavenumber) domain, in **m^2/N** (G [m^3/N] times d gamma [1/m]: a
+transformed displacement [m m] per transformed line force [N/m m]), and
+``k_G(beta, omega) = 1 / H(beta, 0, omega)`` is the ground's dynamic stiffness per unit
+length of track in **N/m^2**. Both are even in ``beta`` and ``y``; a negative frequency
+gives the complex conjugate.
+
+How it is computed (``cpp/include/railvib/ground/strip_load_integrals.hpp``): one table of G
+in kappa per frequency (piecewise Chebyshev, dense where the Rayleigh-type peaks and the
+branch points lie, its error measured against G itself), reused by every ``beta``; the
+gamma integral on panels aligned with the table, each integrated by a Filon-type rule
+(Legendre expansion of the smooth amplitude, the oscillation ``cos(gamma y)`` or the sines of
+``sinc(gamma b) cos(gamma y)`` integrated exactly), so offsets of 100 m and more cost no more
+than y = 0; adaptive refinement until the error bound is below ``tolerance * |H|`` for every
+requested offset (floored at ``1e-4 * tolerance`` of the integrand's magnitude, where |H| has
+decayed 80 dB below it, and at the table's own error). The bound is returned on request.
+
+Special point: for a ground on a half-space at ``f = 0`` and ``beta = 0``, H is infinite (a
+static line load on a half-space has no finite settlement): ``inf`` (H) and ``0`` (k_G) are
+returned there, with a :class:`railvib.SingularPointWarning`.
+
+Every ground material needs a loss factor > 0 at ``f != 0``: undamped, the surface-wave poles
+lie on the real wavenumber axis and the integral exists only as a limit.
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Optional, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from ._validation import finite_array, finite_number
+from .conventions import angular_frequency
+from .layered_ground import LayeredGround, SingularPointWarning
+from .winkler import WinklerFoundation
+
+DEFAULT_TOLERANCE = 1e-6
+"""Default relative accuracy of H: far below what a vibration prediction needs (0.1 dB ~ 1e-2)."""
+
+Ground = Union[LayeredGround, WinklerFoundation]
+
+
+def _check_ground(ground) -> None:
+    if not isinstance(ground, (LayeredGround, WinklerFoundation)):
+        raise ValueError(f"ground must be a railvib.LayeredGround or a railvib.WinklerFoundation, "
+                         f"got {type(ground).__name__}")
+
+
+def _check_half_width(half_width) -> float:
+    if half_width is None:
+        raise ValueError("half_width [m] is required for a LayeredGround (the track's contact width is 2 b)")
+    return finite_number("half_width [m]", half_width, minimum=0.0, minimum_inclusive=False)
+
+
+def _check_tolerance(tolerance) -> float:
+    return finite_number("tolerance", tolerance, minimum=0.0, maximum=0.1, minimum_inclusive=False)
+
+
+def _winkler_stiffness(ground: WinklerFoundation, omega):
+    return ground.stiffness + 1j * np.asarray(omega, dtype=float) * ground.damping
+
+
+def _warn_singular(ground, wavenumber, frequency) -> None:
+    if isinstance(ground, LayeredGround) and ground.halfspace is not None:
+        if np.any((np.asarray(wavenumber) == 0) & (np.asarray(frequency) == 0)):
+            warnings.warn("H(beta=0, f=0) over a half-space is infinite (no static settlement under a line load):"
+                          " H = inf, k_G = 0 returned there", SingularPointWarning, stacklevel=3)
+
+
+def strip_load_response(ground: Ground, wavenumber, offsets, frequency, half_width: Optional[float] = None,
+                        tolerance: float = DEFAULT_TOLERANCE, return_error: bool = False
+                        ) -> Union[np.ndarray, Tuple[np.ndarray, np.ndarray]]:
+    """H(beta, y, omega): surface displacement per unit line force along the track [m^2/N].
+
+    ground: a :class:`railvib.LayeredGround` or a :class:`railvib.WinklerFoundation`.
+    wavenumber: beta along the track [rad/m], any shape, finite (H is even in beta).
+    offsets: y, distances from the track centre line [m], scalar or 1D, finite (even in y).
+    frequency: one frequency [Hz], finite, any sign (f < 0 gives the complex conjugate).
+    half_width: b [m] > 0, half the contact width of the track on the ground (required for a
+    LayeredGround; unused by a WinklerFoundation).
+    tolerance: relative accuracy sought for every value, in (0, 0.1].
+    return_error: also return a bound on the absolute error [m^2/N], same shape as H.
+
+    Returns H of shape ``wavenumber.shape + offsets.shape``, complex. A WinklerFoundation has
+    H = 1 / k_G at y = 0 and no displacement away from the track (ValueError for y != 0).
+    """
+    _check_ground(ground)
+    beta = finite_array("wavenumber [rad/m]", wavenumber)
+    y = finite_array("offsets [m]", offsets)
+    if y.ndim > 1:
+        raise ValueError(f"offsets [m] must be a scalar or 1D, got shape {y.shape}")
+    f = finite_number("frequency [Hz]", frequency)
+    tol = _check_tolerance(tolerance)
+    omega = float(angular_frequency(f))
+    if isinstance(ground, WinklerFoundation):
+        if np.any(y != 0):
+            raise ValueError(f"offsets [m] must be 0 for a WinklerFoundation (it has no displacement away from the"
+                             f" track), got {y[y != 0].flat[0]!r}")
+        H = np.broadcast_to((1.0 / _winkler_stiffness(ground, omega)) * np.ones(beta.shape + y.shape),
+                            beta.shape + y.shape).astype(complex)
+        return (H, np.zeros(H.shape)) if return_error else H
+    b = _check_half_width(half_width)
+    _warn_singular(ground, beta, f)
+    integrals = _core.StripLoadIntegrals(ground=ground._engine, omega=omega, half_width=b, tolerance=tol)
+    H, error, _, converged = integrals.evaluate(beta=np.ascontiguousarray(beta.ravel()),
+                                                offsets=np.ascontiguousarray(np.atleast_1d(y)))
+    if not np.all(converged):
+        warnings.warn(f"strip_load_response: the refinement stopped at its panel limit for"
+                      f" {int(np.sum(~converged))} wavenumber(s); see the returned error bound",
+                      RuntimeWarning, stacklevel=2)
+    H = H.reshape(beta.shape + y.shape)
+    if not return_error:
+        return H
+    return H, np.broadcast_to(error.reshape(beta.shape + (1,) * y.ndim), H.shape).copy()
+
+
+def track_ground_stiffness(ground: Ground, wavenumber, frequency, half_width: Optional[float] = None,
+                           tolerance: float = DEFAULT_TOLERANCE) -> np.ndarray:
+    """k_G(beta, omega) = 1 / H(beta, 0, omega): ground stiffness per unit length of track [N/m^2].
+
+    wavenumber [rad/m] and frequency [Hz] broadcast together (any shapes, finite, any signs);
+    pairs sharing a frequency share one table of G, so batch them. half_width and tolerance
+    as in :func:`strip_load_response`. For a WinklerFoundation k_G = stiffness + i omega damping.
+    At beta = 0, f = 0 over a half-space k_G = 0 (with a SingularPointWarning).
+    """
+    _check_ground(ground)
+    beta = finite_array("wavenumber [rad/m]", wavenumber)
+    freq = finite_array("frequency [Hz]", frequency)
+    tol = _check_tolerance(tolerance)
+    beta, freq = np.broadcast_arrays(beta, freq)
+    omega = angular_frequency(freq)
+    if isinstance(ground, WinklerFoundation):
+        return np.asarray(_winkler_stiffness(ground, omega), dtype=complex)
+    b = _check_half_width(half_width)
+    _warn_singular(ground, beta, freq)
+    engine = _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=b, tolerance=tol)
+    out = engine.stiffness(beta=np.ascontiguousarray(beta, dtype=float).ravel(),
+                           omega=np.ascontiguousarray(omega, dtype=float).ravel())
+    return out.reshape(beta.shape)
+
+
+def ground_under_track(ground: Ground, half_width: Optional[float] = None, tolerance: float = DEFAULT_TOLERANCE):
+    """The compiled ``GroundUnderTrack`` of a ground, for the track engine (``railvib._core``).
+
+    A WinklerFoundation gives ``_core.WinklerFoundation(stiffness, damping)``; a LayeredGround
+    gives ``_core.LayeredGroundUnderTrack(ground, half_width, tolerance)``. Both offer
+    ``stiffness(beta, omega)`` [N/m^2] and ``displacement(beta, omega, y)`` [m^2/N] at pairs
+    (beta [rad/m], omega [rad/s]).
+    """
+    _check_ground(ground)
+    if isinstance(ground, WinklerFoundation):
+        return _core.WinklerFoundation(stiffness=ground.stiffness, damping=ground.damping)
+    return _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=_check_half_width(half_width),
+                                         tolerance=_check_tolerance(tolerance))

@@ -1,0 +1,30 @@
+"""A Winkler bed: a distributed spring and dashpot per unit length of track.
+
+The simplest "ground" under a track, for checks against beam theory (Fryba's beam on an
+elastic foundation): ``k_G(beta, omega) = stiffness + i omega damping``, independent of the
+wavenumber, with no response away from the track.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ._validation import finite_number
+
+
+@dataclass(frozen=True)
+class WinklerFoundation:
+    """A Winkler bed under a track.
+
+    stiffness: spring stiffness per unit length of track [N/m^2], > 0.
+    damping: viscous dashpot coefficient per unit length of track [N s/m^2], >= 0 (viscous,
+    i.e. rate-dependent, as in Fryba's closed forms).
+    """
+
+    stiffness: float
+    damping: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "stiffness", finite_number("Winkler stiffness [N/m^2]", self.stiffness,
+                                                            minimum=0.0, minimum_inclusive=False))
+        object.__setattr__(self, "damping", finite_number("Winkler damping [N s/m^2]", self.damping, minimum=0.0))
