@@ -16,8 +16,8 @@
 /// omega / c_P and omega / c_S of the half-space. The table is seeded there densely enough
 /// that no peak can fall between samples: uniform panels of length 2 eta_min k_lo on
 /// [0, k_lo] (k_lo = omega / max c_P) and panels of ratio 1 + 2 eta_min on [k_lo, k_hi]
-/// (k_hi = 1.25 omega / min c_R); a peak of half-width eta kappa / 2 then always spans
-/// about eight of the 33 samples of a panel. Above k_hi panels of ratio 2 up to the end
+/// (k_hi = 1.25 omega / min c_R); a peak of half-width eta kappa / 2 is then as wide as half
+/// a panel and always covers a dozen or more of the 33 samples the panel is checked on. Above k_hi panels of ratio 2 up to the end
 /// kappa_T of the table. Undamped grounds (eta = 0 somewhere) at omega != 0 are rejected:
 /// their poles lie on the real axis and the integrals exist only as the limit eta -> 0+.
 ///

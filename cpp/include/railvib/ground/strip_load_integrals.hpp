@@ -30,21 +30,27 @@
 ///   gamma > 1/b:  sinc(gamma b) cos(gamma y) = [sin((b + y) gamma) + sin((b - y) gamma)] / (2 b gamma),
 ///                 a = G / (2 b gamma) (smooth, decaying like 1/gamma^2), against the two sines.
 /// Beyond the table end kappa_T the far-field form G = C / kappa is integrated the same way,
-/// on panels [Gamma, 2 Gamma] added as needed; what is left beyond the last panel is bounded
-/// by int |a| <= |C| / (pi b Gamma_last).
+/// on panels [Gamma, 2 Gamma] added as needed. What lies beyond the last panel is bounded by
+/// Bonnet's mean-value theorem: there a = C r(gamma) with r = 1 / (2 b gamma kappa) real,
+/// positive and decreasing, so |int_Gamma^inf r sin(lambda .)| <= min(int r, 2 r(Gamma) / lambda),
+/// for lambda = b + y and |b - y| and the worst offset (int r <= 1 / (2 b Gamma)).
 ///
 /// Error control. The error of a panel is estimated from its last two Legendre
 /// coefficients: |int (a - p) w| <= 2h max|a - p| ~ 2h (|c_15| + |c_14|) for any |w| <= 1
-/// (h the half-length), whatever y; form 2 counts twice (two sines). The panel with the
-/// largest estimate is halved (or the tail extended) until
-///   sum of panel estimates + tail bound <= max(tolerance * min_y |H(beta, y)|, E_table, 1e-12 M),
+/// (h the half-length), whatever y; form 2 counts twice (two sines). For smooth amplitudes
+/// this overestimates the actual error by orders of magnitude (the rule is of Gauss order
+/// at y = 0), which is the price of an estimate that holds for every offset. The panel with
+/// the largest estimate is halved (or the tail extended) until
+///   sum of panel estimates + tail bound <= max(tolerance min_y |H(beta, y)|, E_table, floor M),
 /// i.e. a relative tolerance on every requested offset, floored by the table's own error
-/// bound E_table = (1/pi) int err_G(kappa) |sinc(gamma b)| d gamma (what the quadrature cannot
-/// improve on) and by the rounding level of the integrand magnitude M = (1/pi) int |a|. The
-/// reported error bound is the sum of the three parts. The table is built to 1e-3 of the
-/// tolerance (at least 1e-12): the table part of the bound is then normally negligible, but
-/// at large offsets, where |H| has decayed by orders of magnitude below M, it is what limits
-/// the relative accuracy, and the bound says so.
+/// bound E_table = (1/pi) int err_G(kappa) |sinc(gamma b)| d gamma (which no quadrature can
+/// improve on) and by floor M, M = (1/pi) int |a| the magnitude of the integrand and
+/// floor = max(1e-12, 1e-4 tolerance): offsets where |H| has decayed below 1e-4 M (80 dB
+/// under the near field) get the absolute accuracy 1e-4 tolerance M instead, and nothing is
+/// refined below the rounding level of G. The reported error bound is the sum of the three
+/// parts and is the same for every offset. The table is built to 1e-3 of the tolerance (at
+/// least 1e-12), so its part is normally negligible; at large offsets, where |H| << M, it can
+/// be what limits the relative accuracy, and the bound says so.
 ///
 /// Special points. For the static ground on a half-space (omega = 0) G ~ C_0 / kappa as
 /// kappa -> 0: at beta = 0 the integrand behaves as 1/gamma and H is infinite (a static line
