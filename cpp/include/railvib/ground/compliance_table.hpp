@@ -27,9 +27,17 @@
 /// accepted when the interpolant misses none of these by more than tolerance * max |F| on
 /// the panel, else it is halved. The stored error bound of a panel is twice the largest
 /// measured miss (a polynomial error oscillates between its extrema, which the check points
-/// sample). The noise floor of G (~1e-14 relative, a little more near a pole) caps how small
-/// a panel may get: one narrower than 1e-11 of its position is accepted as it is, with its
-/// measured error.
+/// sample). The rounding noise of G (~1e-14 relative; up to ~1e-8 near kappa ~ omega / c at
+/// frequencies of 1e-6 Hz, as in moving-load integrals where omega = Omega - beta c passes
+/// near 0; the noise grows like 1/omega, ~4e-3 at 1e-12 Hz) caps what refinement can reach.
+/// A panel is therefore also accepted, with its measured error, when halving has stopped
+/// helping: three halvings without the relative miss falling below a quarter of the last
+/// one that did (a smooth function gains ~2^17 per halving), while the miss is at most 1e-2
+/// (an unresolved peak misses by the order of its height, 0.1 to 1 of the panel's scale).
+/// Also when it is narrower than 1e-11 of its position, or once the table has four times as
+/// many panels as it was seeded with (at least 500: a cap only G's own noise reaches, as at
+/// 1e-12 Hz, where G is noisy to 1e-2 near kappa ~ omega / c). Whatever stops it, the stored bound is the
+/// measured one, so the integrals' error bounds stay honest.
 ///
 /// Beyond kappa_T the table uses the far-field form G = C / kappa, C = kappa_T G(kappa_T):
 /// for kappa >> every k_S and kappa h_1 >> 1 the top layer behaves as a static half-space
@@ -266,13 +274,15 @@ class ComplianceTable {
 
   void build_(const std::vector<Real>& seeds) {
     edges_.assign(1, 0.0);
-    for (std::size_t i = 0; i + 1 < seeds.size(); ++i) refine_(seeds[i], seeds[i + 1]);
+    max_panels_ = std::max<std::size_t>(500, 4 * seeds.size());
+    for (std::size_t i = 0; i + 1 < seeds.size(); ++i) refine_(seeds[i], seeds[i + 1], 1.0, 0);
     // Exact end point.
     edges_.back() = seeds.back();
   }
 
-  // Left-to-right depth-first refinement, so the edges stay ascending.
-  void refine_(Real a, Real b) {
+  // Left-to-right depth-first refinement, so the edges stay ascending. reference: the relative
+  // miss of the last ancestor that improved on its own reference by 4x; stalls: halvings since.
+  void refine_(Real a, Real b, Real reference, int stalls) {
     const auto& rule = detail::chebyshev_lobatto();
     constexpr int p = degree;
     std::array<Complex, p + 1> values;
@@ -295,8 +305,16 @@ class ComplianceTable {
     }
     Real miss = 0.0;
     for (int i = 0; i < p; ++i) miss = std::max(miss, std::abs(detail::clenshaw(c, rule.midpoint[i]) - checks[i]));
+    const Real relative = scale > 0.0 ? miss / scale : 0.0;
+    if (relative < 0.25 * reference) {
+      reference = relative;
+      stalls = 0;
+    } else {
+      ++stalls;
+    }
+    const bool noise = stalls >= 3 && relative <= 1e-2;
     const bool narrow = (b - a) <= 1e-11 * b;
-    if (miss <= tolerance_ * scale || narrow) {
+    if (miss <= tolerance_ * scale || noise || narrow || coefficients_.size() >= max_panels_) {
       const Real bound = std::max(2.0 * miss, 4.0 * std::numeric_limits<Real>::epsilon() * scale);
       coefficients_.push_back(c);
       error_.push_back(bound);
@@ -304,8 +322,8 @@ class ComplianceTable {
       edges_.push_back(b);
       return;
     }
-    refine_(a, mid);
-    refine_(mid, b);
+    refine_(a, mid, reference, stalls);
+    refine_(mid, b, reference, stalls);
   }
 
   void measure_tail_() {
@@ -323,6 +341,7 @@ class ComplianceTable {
   Real omega_, tolerance_;
   bool scaled_ = false;
   Real kappa_end_ = 0.0;
+  std::size_t max_panels_ = 0;
   std::vector<Real> edges_;
   std::vector<std::array<Complex, degree + 1>> coefficients_;
   std::vector<Real> error_;
