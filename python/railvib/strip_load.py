@@ -107,8 +107,7 @@ def strip_load_response(ground: Ground, wavenumber, offsets, frequency, half_wid
         if np.any(y != 0):
             raise ValueError(f"offsets [m] must be 0 for a WinklerFoundation (it has no displacement away from the"
                              f" track), got {y[y != 0].flat[0]!r}")
-        H = np.broadcast_to((1.0 / _winkler_stiffness(ground, omega)) * np.ones(beta.shape + y.shape),
-                            beta.shape + y.shape).astype(complex)
+        H = np.full(beta.shape + y.shape, 1.0 / _winkler_stiffness(ground, omega), dtype=complex)
         return (H, np.zeros(H.shape)) if return_error else H
     b = _check_half_width(half_width)
     _warn_singular(ground, beta, f)

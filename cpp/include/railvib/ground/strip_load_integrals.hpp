@@ -190,12 +190,9 @@ class StripLoadIntegrals {
   StripLoadIntegrals(LayeredGround ground, Real omega, Real half_width, Real tolerance)
       : ground_(std::move(ground)),
         omega_(checked_(omega, "omega [rad/s]")),
-        half_width_(half_width),
-        tolerance_(tolerance),
-        table_(ground_, std::abs(omega), std::max(1e-12, std::min(1e-2, 1e-3 * checked_tolerance_(tolerance)))) {
-    if (!std::isfinite(half_width) || half_width <= 0.0)
-      throw std::invalid_argument("half_width [m] must be finite and > 0, got " + std::to_string(half_width));
-  }
+        half_width_(checked_half_width_(half_width)),
+        tolerance_(checked_tolerance_(tolerance)),
+        table_(ground_, std::abs(omega), std::max(1e-12, std::min(1e-2, 1e-3 * tolerance))) {}
 
   Real omega() const { return omega_; }
   Real half_width() const { return half_width_; }
@@ -271,6 +268,11 @@ class StripLoadIntegrals {
   static Real checked_(Real value, const char* name) {
     if (!std::isfinite(value)) throw std::invalid_argument(std::string(name) + " must be finite, got " + std::to_string(value));
     return value;
+  }
+  static Real checked_half_width_(Real half_width) {
+    if (!std::isfinite(half_width) || half_width <= 0.0)
+      throw std::invalid_argument("half_width [m] must be finite and > 0, got " + std::to_string(half_width));
+    return half_width;
   }
   static Real checked_tolerance_(Real tolerance) {
     if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance <= 0.1))
