@@ -11,6 +11,7 @@ from .dispersion import DispersionCurves, dispersion_curves
 from .hertz_contact import HertzContact
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
 from .roughness import RoughnessSpectrum
+from .strip_load import ground_under_track, strip_load_response, track_ground_stiffness
 from .suspensions import HystereticSpring, ParallelSpringDamper, SpringWithSeriesDamper
 from .third_octave_bands import ThirdOctaveBands
 from .track_ground import ConvergenceWarning, MovingLoadResult, ResponseLine, TrackGround, WavenumberGrid
@@ -52,7 +53,10 @@ __all__ = [
     "WavenumberGrid",
     "WinklerFoundation",
     "dispersion_curves",
+    "ground_under_track",
     "presets",
     "rayleigh_wave_speed",
     "roughness",
+    "strip_load_response",
+    "track_ground_stiffness",
 ]
