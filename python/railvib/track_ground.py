@@ -24,6 +24,7 @@ from ._validation import finite_array, finite_number
 from .conventions import angular_frequency
 from .layered_ground import LayeredGround
 from .track_models import BallastedTrack, SlabTrack, TrackStack
+from .strip_load import ground_under_track
 from .winkler import WinklerFoundation
 
 DEFAULT_TOLERANCE = 1e-6
@@ -97,13 +98,9 @@ Ground = Union[WinklerFoundation, LayeredGround]
 
 
 def _ground_under_track(ground, contact_width: float):
-    """The engine's GroundUnderTrack for a ground and the track's contact width [m]."""
-    if isinstance(ground, WinklerFoundation):
-        return _core.WinklerFoundation(stiffness=ground.stiffness, damping=ground.damping)
-    if isinstance(ground, LayeredGround):
-        # The layered ground under a track (integrals across the contact width) plugs in here.
-        raise NotImplementedError("a LayeredGround under a track needs the strip integrals "
-                                  "(LayeredGroundUnderTrack), not yet in this build")
+    """The engine's GroundUnderTrack for a ground and the track's contact width 2b [m]."""
+    if isinstance(ground, (WinklerFoundation, LayeredGround)):
+        return ground_under_track(ground, half_width=0.5 * contact_width)
     raise ValueError(f"ground must be a railvib.WinklerFoundation or railvib.LayeredGround, "
                      f"got {type(ground).__name__}")
 
