@@ -3,6 +3,7 @@ cmake_minimum_required(VERSION 3.18)
 project(railvib VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 # The engine: header-only C++17 on Eigen. Both the Python extension and the C++ test
 # executable link this one target; another CMake project can do the same through
@@ -12,7 +13,7 @@ add_library(railvib::railvib ALIAS railvib)
 target_include_directories(railvib INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(railvib INTERFACE Eigen3::Eigen)
+target_link_libraries(railvib INTERFACE Eigen3::Eigen Threads::Threads)
 target_compile_features(railvib INTERFACE cxx_std_17)
 # Plain complex multiplication and division: without this flag g++ calls __muldc3/__divdc3
 # (C99 Annex G inf/NaN recovery) for every complex product, 2-3x slower in the ground

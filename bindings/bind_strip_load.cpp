@@ -10,6 +10,7 @@
 
 #include "railvib/ground/ground_under_track.hpp"
 #include "railvib/ground/layered_ground_under_track.hpp"
+#include "railvib/ground/tabulated_ground_under_track.hpp"
 #include "railvib/ground/strip_load_integrals.hpp"
 #include "railvib/ground/winkler_foundation.hpp"
 
@@ -104,6 +105,23 @@ void register_strip_load(py::module_& m) {
             return py::make_tuple(out, error);
           },
           py::arg("beta"), py::arg("omega"), py::arg("y"), "(H [m^2/N], error bound [m^2/N]) at pairs");
+
+  py::class_<TabulatedGroundUnderTrack, GroundUnderTrack, std::shared_ptr<TabulatedGroundUnderTrack>>(
+      m, "TabulatedGroundUnderTrack")
+      .def(py::init<std::shared_ptr<const LayeredGroundUnderTrack>, Real, Real, Real, Real, Real, Real>(),
+           py::arg("exact"), py::arg("wavenumber_ratio"), py::arg("omega_ratio"), py::arg("wavenumber_min"), py::arg("wavenumber_max"), py::arg("omega_min"),
+           py::arg("omega_max"), "k_G tabulated on geometric (beta [rad/m], omega [rad/s]) grids for moving loads")
+      .def_property_readonly("wavenumber_nodes", &TabulatedGroundUnderTrack::wavenumber_nodes)
+      .def_property_readonly("frequency_nodes", &TabulatedGroundUnderTrack::frequency_nodes)
+      .def_property_readonly("rows_built", &TabulatedGroundUnderTrack::rows_built)
+      .def(
+          "interpolation_error",
+          [](const TabulatedGroundUnderTrack& g, Real omega_low, Real omega_high, std::size_t probes) {
+            py::gil_scoped_release release;
+            return g.interpolation_error(omega_low, omega_high, probes);
+          },
+          py::arg("omega_low"), py::arg("omega_high"), py::arg("probes"),
+          "largest relative error of the interpolated k_G at probe points midway between nodes");
 
   py::class_<StripLoadIntegrals>(m, "StripLoadIntegrals")
       .def(py::init<LayeredGround, Real, Real, Real>(), py::arg("ground"), py::arg("omega"), py::arg("half_width"),

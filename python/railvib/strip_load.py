@@ -149,16 +149,48 @@ def track_ground_stiffness(ground: Ground, wavenumber, frequency, half_width: Op
     return out.reshape(beta.shape)
 
 
-def ground_under_track(ground: Ground, half_width: Optional[float] = None, tolerance: float = DEFAULT_TOLERANCE):
+def ground_under_track(ground: Ground, half_width: Optional[float] = None, tolerance: float = DEFAULT_TOLERANCE,
+                       *, tabulated: bool = False):
     """The compiled ``GroundUnderTrack`` of a ground, for the track engine (``railvib._core``).
 
     A WinklerFoundation gives ``_core.WinklerFoundation(stiffness, damping)``; a LayeredGround
-    gives ``_core.LayeredGroundUnderTrack(ground, half_width, tolerance)``. Both offer
+    gives ``_core.LayeredGroundUnderTrack(ground, half_width, tolerance)``, or with
+    ``tabulated=True`` a ``_core.TabulatedGroundUnderTrack`` around it: k_G tabulated on
+    geometric (beta, omega) grids of ratio 1 + eta_min/4 (eta_min the smallest loss factor of
+    the ground) for moving loads, where every wavenumber has its own frequency
+    (``cpp/include/railvib/ground/tabulated_ground_under_track.hpp``). All offer
     ``stiffness(beta, omega)`` [N/m^2] and ``displacement(beta, omega, y)`` [m^2/N] at pairs
     (beta [rad/m], omega [rad/s]).
     """
     _check_ground(ground)
     if isinstance(ground, WinklerFoundation):
         return _core.WinklerFoundation(stiffness=ground.stiffness, damping=ground.damping)
-    return _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=_check_half_width(half_width),
-                                         tolerance=_check_tolerance(tolerance))
+    tolerance = _check_tolerance(tolerance)
+    if tabulated:
+        # The table's nodes need not be more accurate than its interpolation (~2e-4): 1e-5
+        # keeps them 20x below it and makes the rows cheaper.
+        tolerance = max(tolerance, 1e-5)
+    exact = _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=_check_half_width(half_width),
+                                          tolerance=tolerance)
+    if not tabulated:
+        return exact
+    materials = list(ground.layers) + ([ground.halfspace] if ground.halfspace is not None else [])
+    loss = min(m.loss_factor for m in materials)
+    # Features of k_G are about eta wide in ln(beta) and, for dispersive guided modes, down to
+    # about eta/2 in ln(omega) (tabulated_ground_under_track.hpp): four nodes across each in
+    # beta and about six in omega. For the Table 2 ground (eta = 0.1) this measured a largest
+    # interpolation error of 2e-4 of k_G at probes midway between nodes over 1-200 Hz
+    # (tests/test_tabulated_ground.py). The ratios are clamped so that a very light damping
+    # cannot make the table explode; the error is then larger, and interpolation_error says so.
+    wavenumber_ratio = 1.0 + min(max(loss / 4.0, 0.005), 0.05)
+    omega_ratio = 1.0 + min(max(loss / 12.0, 0.002), 0.02)
+    return _core.TabulatedGroundUnderTrack(exact=exact, wavenumber_ratio=wavenumber_ratio, omega_ratio=omega_ratio,
+                                           **TABLE_RANGE)
+
+
+# The (beta, omega) range of the moving-load table: wavenumbers from 1e-3 rad/m (below it the
+# pairs go to the exact ground) to 100 rad/m (moving-load lines of the paper's tracks sample
+# |beta| <= ~20 rad/m; the rail's bending dominates far below 100); frequencies from 0.05 Hz to
+# 1 kHz, which covers omega = Omega - beta c for those lines at load frequencies to 500 Hz and
+# speeds to 100 m/s. Pairs outside go to the exact ground (slow: one kappa-table each).
+TABLE_RANGE = dict(wavenumber_min=1e-3, wavenumber_max=100.0, omega_min=2 * np.pi * 0.05, omega_max=2 * np.pi * 1000.0)

@@ -97,10 +97,10 @@ class ResponseLine:
 Ground = Union[WinklerFoundation, LayeredGround]
 
 
-def _ground_under_track(ground, contact_width: float):
+def _ground_under_track(ground, contact_width: float, tabulated: bool):
     """The engine's GroundUnderTrack for a ground and the track's contact width 2b [m]."""
     if isinstance(ground, (WinklerFoundation, LayeredGround)):
-        return ground_under_track(ground, half_width=0.5 * contact_width)
+        return ground_under_track(ground, half_width=0.5 * contact_width, tabulated=tabulated)
     raise ValueError(f"ground must be a railvib.WinklerFoundation or railvib.LayeredGround, "
                      f"got {type(ground).__name__}")
 
@@ -109,11 +109,16 @@ class TrackGround:
     """A track on a ground: ``TrackGround(track, ground)``.
 
     track: :class:`~railvib.BallastedTrack`, :class:`~railvib.SlabTrack` or
-    :class:`~railvib.TrackStack`. ground: :class:`~railvib.WinklerFoundation` (a layered
-    ground once its strip integrals land).
+    :class:`~railvib.TrackStack`. ground: :class:`~railvib.WinklerFoundation` or
+    :class:`~railvib.LayeredGround` (through the integrals across the contact width,
+    :mod:`railvib.strip_load`). ground_table: for a LayeredGround, tabulate k_G(beta, omega)
+    for moving loads (built on first use, a few seconds; then a moving-load line costs
+    milliseconds instead of seconds; interpolation error ~2e-4 of k_G for the paper's
+    ground); False evaluates every wavenumber exactly.
     """
 
-    def __init__(self, track: Union[TrackStack, BallastedTrack, SlabTrack], ground: Ground):
+    def __init__(self, track: Union[TrackStack, BallastedTrack, SlabTrack], ground: Ground, *,
+                 ground_table: bool = True):
         if not isinstance(track, (TrackStack, BallastedTrack, SlabTrack)):
             raise ValueError(f"track must be a railvib.BallastedTrack, SlabTrack or TrackStack, "
                              f"got {type(track).__name__}")
@@ -122,7 +127,7 @@ class TrackGround:
         stack = track.as_stack()
         nodes, springs = stack._engine_layout()
         self._engine = _core.TrackGround(nodes=nodes, springs=springs,
-                                         ground=_ground_under_track(ground, stack.contact_width))
+                                         ground=_ground_under_track(ground, stack.contact_width, ground_table))
 
     # ------------------------------------------------------------------ (beta, omega) domain
     def rail_stiffness(self, wavenumber, frequency):

@@ -1,0 +1,81 @@
+"""The tabulated k_G(beta, omega) for moving loads on a layered ground, and the moving-load
+receptances of the paper's tracks on the Table 2 ground (paper Fig. 4 and its text)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import railvib as rv
+
+HALF_WIDTH = 1.35  # the paper's contact width 2.7 m
+
+
+@pytest.fixture(scope="module")
+def table():
+    return rv.ground_under_track(rv.presets.ground("sheng2004"), HALF_WIDTH, tabulated=True)
+
+
+@pytest.fixture(scope="module")
+def lighter_on_table2():
+    return rv.TrackGround(rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004"))
+
+
+def test_interpolation_error_between_nodes(table):
+    # Probes midway between nodes in both directions (the worst place for cubic Lagrange
+    # interpolation). 2e-4 was measured with 40 probes; 1e-3 leaves room for other probes
+    # landing closer to the sharpest guided-mode features.
+    assert table.interpolation_error(2 * np.pi * 1.0, 2 * np.pi * 200.0, 24) <= 1e-3
+
+
+def test_table_symmetries_and_fallbacks(table):
+    # the table's own exact ground runs at tolerance 1e-5 (railvib.strip_load.ground_under_track)
+    exact = rv.ground_under_track(rv.presets.ground("sheng2004"), HALF_WIDTH, tolerance=1e-5)
+    beta = np.array([0.3, -0.3, 0.3, 5e-4, 150.0, 0.7])
+    omega = 2 * np.pi * np.array([12.0, 12.0, -12.0, 8.0, 40.0, 0.01])
+    k = table.stiffness(beta=beta, omega=omega)
+    # even in beta, conjugate in omega: exactly, the same table nodes are read
+    assert k[1] == k[0] and k[2] == np.conj(k[0])
+    # outside the table (|beta| < 1e-3, |beta| > 100, f < 0.05 Hz) the exact ground answers
+    assert np.array_equal(k[3:], exact.stiffness(beta=beta[3:], omega=omega[3:]))
+    # a batch at one frequency (a stationary load) is exact
+    same = np.full(3, 2 * np.pi * 16.0)
+    assert np.array_equal(table.stiffness(beta=beta[:3], omega=same), exact.stiffness(beta=beta[:3], omega=same))
+
+
+def test_tabulated_rail_stiffness_along_a_moving_line_matches_the_exact_ground(lighter_on_table2):
+    # K_R at the pairs (beta, Omega - beta c) that a moving-load line at 16 Hz and 30 m/s
+    # samples, through the table and exactly. The table's 2e-4 on k_G enters K_R in series
+    # with the track's springs, so it can only shrink; 1e-3 bounds it with margin.
+    track, ground = rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004")
+    exact = rv.TrackGround(track, ground, ground_table=False)
+    beta = np.linspace(-12.0, 12.0, 97) + 1e-3
+    omega = 2 * np.pi * 16.0 - beta * 30.0
+    fast, _ = lighter_on_table2._engine.condense(beta=beta, omega=omega)
+    slow, _ = exact._engine.condense(beta=beta, omega=omega)
+    assert np.max(np.abs(fast - slow) / np.abs(slow)) <= 1e-3
+
+
+FREQUENCIES = np.array([8.0, 10.0, 12.0, 14.0, 15.0, 16.0, 17.0, 18.0, 20.0, 25.0])
+
+
+def test_lighter_track_shows_the_track_modified_cut_on_near_16_hz(lighter_on_table2):
+    # Paper section 5.1.1 and Fig. 4: the rail at the contact peaks around the track-modified
+    # cut-on of the ground (16 Hz, Ref. [6]) at low speed (the 0 m/s curve). The grid is
+    # 1-2 Hz, so the peak is located to the nearest sample: 15-17 Hz.
+    w = np.abs(lighter_on_table2.rail_receptance(FREQUENCIES, 0.0, np.array([0.0]), tolerance=1e-4))[:, 0]
+    assert 15.0 <= FREQUENCIES[np.argmax(w)] <= 17.0
+
+
+def test_the_cut_on_peak_is_flattened_at_60_m_per_s(lighter_on_table2):
+    # At 60 m/s the 12-25 Hz part of the rail receptance has no peak left (it falls
+    # monotonically) and |w(16 Hz)| is less than half its stationary value. What railvib
+    # gives besides (pinned here, see the closing note of the moving-load issue): the maximum
+    # moves down to 8-10 Hz, with a height close to the stationary 16 Hz peak.
+    moving = np.abs(lighter_on_table2.rail_receptance(FREQUENCIES, 60.0, np.array([0.0]), tolerance=1e-4))[:, 0]
+    still = np.abs(lighter_on_table2.rail_receptance(FREQUENCIES, 0.0, np.array([0.0]), tolerance=1e-4))[:, 0]
+    band = (FREQUENCIES >= 12.0) & (FREQUENCIES <= 25.0)
+    assert np.all(np.diff(moving[band]) < 0)
+    assert moving[FREQUENCIES == 16.0][0] < 0.5 * still[FREQUENCIES == 16.0][0]
+    assert FREQUENCIES[np.argmax(moving)] in (8.0, 10.0)
+    assert 0.7 < moving.max() / still.max() < 1.1
