@@ -273,9 +273,22 @@ def test_bad_input_names_the_parameter():
         tg.rail_receptance_line(5.0, 10.0, half_length=0.0)
 
 
-def test_layered_ground_is_not_yet_under_a_track():
-    with pytest.raises(NotImplementedError, match="LayeredGroundUnderTrack"):
-        rv.TrackGround(rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004"))
+def test_stationary_load_on_the_layered_ground_is_symmetric():
+    # c = 0: the response is even in xi (the moving-load rule does not know that); 1e-6 of
+    # the largest |w| is the requested tolerance.
+    tg = rv.TrackGround(rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004"))
+    x = np.array([3.0, 9.0, 25.0])
+    w = tg.rail_receptance(12.0, 0.0, np.concatenate([x, -x, [0.0]]), tolerance=1e-6)
+    assert np.max(np.abs(w[:3] - w[3:6])) <= 1e-6 * np.abs(w[6])
+
+
+def test_moving_constant_load_on_a_half_space_is_finite_and_converged():
+    # f = 0 over a half-space: k_G(beta -> 0, omega = 0) -> 0 logarithmically (DESIGN.md 5);
+    # the grid must not sample beta = omega = 0, and the rule's log correction must converge.
+    tg = rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004_halfspace"))
+    result = tg.rail_receptance(0.0, 20.0, np.array([0.0, 5.0, -5.0]), full_output=True, tolerance=1e-4)
+    assert np.all(np.isfinite(result.values)) and bool(np.all(result.converged))
+    assert np.all(result.error_estimate <= 1e-4 * np.abs(result.values[0]))
 
 
 def test_unconverged_grid_warns(monkeypatch):
