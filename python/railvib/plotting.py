@@ -1,0 +1,140 @@
+"""Plots of predictions, forces, dispersion curves and responses along the track.
+
+matplotlib is an optional extra (``pip install 'railvib[plot]'``), imported inside each
+function only, so ``import railvib`` never needs it. The figures are built with
+``matplotlib.figure.Figure`` directly (no pyplot state, no window: they work on a machine
+without a display); each function returns the Figure, and :func:`save` writes it.
+Every axis label states its unit and, for levels, the reference value.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional, Sequence
+
+import numpy as np
+
+__all__ = ["plot_dispersion", "plot_displacement_along_track", "plot_force_spectra", "plot_levels", "save"]
+
+_STYLES = ("-", "--", "-.", ":")
+
+
+def _figure(width: float = 7.0, height: float = 4.5):
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        raise ImportError("matplotlib is needed for plots; install it with: pip install 'railvib[plot]'") from None
+    figure = Figure(figsize=(width, height), layout="constrained")
+    return figure, figure.add_subplot()
+
+
+def _band_axis(axes, centres) -> None:
+    from matplotlib.ticker import FixedLocator, NullFormatter, NullLocator
+    from .third_octave_bands import band_index, nominal_value
+    axes.set_xscale("log")
+    # Label every band when there are few, else the R10 ones an engineer reads (1, 2, 4, 8 ...).
+    step = 1 if len(centres) <= 12 else 3
+    axes.xaxis.set_major_locator(FixedLocator(np.asarray(centres)[::step]))
+    axes.xaxis.set_major_formatter(lambda x, _: format(float(nominal_value(band_index(x))), "g"))
+    axes.xaxis.set_minor_locator(NullLocator())
+    axes.xaxis.set_minor_formatter(NullFormatter())
+    axes.set_xlim(centres[0] / 1.15, centres[-1] * 1.15)
+
+
+def plot_levels(prediction, distances: Optional[Sequence[float]] = None, *, title: Optional[str] = None):
+    """Levels against one-third-octave band for each receiver: total (line, +) and
+    quasi-static (line, o), as the paper's Figs. 13-18. distances [m]: the receivers, if the
+    prediction does not carry them. Returns a matplotlib Figure."""
+    distances = getattr(prediction, "distances", None) if distances is None else distances
+    if distances is None:
+        raise ValueError("distances [m] must be given: the prediction does not carry its receivers")
+    centres = np.asarray(prediction.band_centres, dtype=float)
+    figure, axes = _figure()
+    for i, distance in enumerate(distances):
+        style = _STYLES[i % len(_STYLES)]
+        line, = axes.plot(centres, np.asarray(prediction.level_total)[i], style, marker="+", markersize=8,
+                          label=f"{distance:g} m, total")
+        axes.plot(centres, np.asarray(prediction.level_quasistatic)[i], style, marker="o", markersize=4,
+                  markerfacecolor="none", color=line.get_color(), alpha=0.8, label=f"{distance:g} m, quasi-static")
+    _band_axis(axes, centres)
+    axes.set_xlabel("one-third-octave band centre frequency [Hz]")
+    axes.set_ylabel(f"vertical velocity level [dB re {float(prediction.reference_velocity):g} m/s]")
+    axes.grid(True, which="major", alpha=0.3)
+    axes.legend(fontsize="small", ncols=2 if len(distances) > 1 else 1)
+    passby = f"T = {float(prediction.passby_time):.3g} s"
+    axes.set_title(f"{title}   ({passby})" if title else f"ground vibration, {passby}", fontsize="medium")
+    return figure
+
+
+def plot_force_spectra(frequency, force, *, labels: Optional[Sequence[str]] = None,
+                       unit: str = "N", title: Optional[str] = None):
+    """|force| against frequency for each axle. frequency (n_frequency,) [Hz]; force
+    (n_frequency, n_axles) complex [``unit``: N, or N/m for the dynamic wheel-rail force per
+    unit roughness amplitude]. Returns a matplotlib Figure."""
+    f = np.asarray(frequency, dtype=float)
+    magnitude = np.abs(np.asarray(force))
+    if magnitude.ndim == 1:
+        magnitude = magnitude[:, None]
+    if magnitude.shape[0] != f.size:
+        raise ValueError(f"force must have one row per frequency ({f.size}), got shape {magnitude.shape}")
+    labels = labels or [f"axle {l + 1}" for l in range(magnitude.shape[1])]
+    figure, axes = _figure()
+    for l in range(magnitude.shape[1]):
+        axes.plot(f, magnitude[:, l], _STYLES[l % len(_STYLES)], label=labels[l])
+    axes.set_yscale("log")
+    axes.set_xlabel("frequency [Hz]")
+    axes.set_ylabel(f"wheel-rail force amplitude [{unit}]")
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize="small")
+    axes.set_title(title or "dynamic wheel-rail forces", fontsize="medium")
+    return figure
+
+
+def plot_dispersion(curves, *, title: Optional[str] = None):
+    """Phase velocity against frequency of each mode of a :class:`railvib.DispersionCurves`.
+    Returns a matplotlib Figure."""
+    figure, axes = _figure()
+    for n in range(curves.n_modes):
+        axes.plot(curves.frequency, curves.phase_velocity[:, n], "-", label=f"mode {n}")
+    axes.set_xlabel("frequency [Hz]")
+    axes.set_ylabel("phase velocity [m/s]")
+    axes.set_xlim(float(np.min(curves.frequency)), float(np.max(curves.frequency)))
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize="small")
+    axes.set_title(title or "dispersion curves of the undamped ground (Rayleigh-type modes)", fontsize="medium")
+    return figure
+
+
+def plot_displacement_along_track(track_ground, frequency: float, speed: float, half_length: float, *,
+                                  y: float = 0.0, title: Optional[str] = None):
+    """Rail and ground-surface displacement per unit moving load along the track.
+
+    ``track_ground.rail_receptance_line`` and, over a layered ground, ``ground_receptance_line``
+    at offset y [m] from the centreline: |w| and Re w [m/N] against the moving coordinate
+    x - ct [m] for |x - ct| <= half_length [m]; frequency [Hz] of the load, speed [m/s].
+    Returns a matplotlib Figure.
+    """
+    from .layered_ground import LayeredGround
+    lines = [("rail", track_ground.rail_receptance_line(frequency, speed, half_length))]
+    if isinstance(track_ground.ground, LayeredGround):
+        lines.append((f"ground, y = {y:g} m",
+                      track_ground.ground_receptance_line(frequency, speed, half_length, y=y)))
+    figure, axes = _figure()
+    for (label, line), colour in zip(lines, ("C0", "C1")):
+        axes.plot(line.x, np.abs(line.values), "-", color=colour, label=f"{label}: |w|")
+        axes.plot(line.x, np.real(line.values), "--", color=colour, label=f"{label}: Re w")
+    axes.axhline(0.0, color="0.5", linewidth=0.5)
+    axes.set_xlabel("x - ct, distance ahead of the load [m]")
+    axes.set_ylabel("displacement per unit load [m/N]")
+    axes.set_xlim(-half_length, half_length)
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize="small")
+    axes.set_title(title or f"unit load at {frequency:g} Hz moving at {speed:g} m/s", fontsize="medium")
+    return figure
+
+
+def save(figure, path, dpi: int = 120) -> Path:
+    """Write ``figure`` to ``path`` (the format from its suffix, e.g. .png) and return the path."""
+    path = Path(path)
+    figure.savefig(path, dpi=dpi)
+    return path
