@@ -24,8 +24,9 @@ $(VENV)/.tools: $(EIGEN_HEADER)
 	touch $@
 
 # No build isolation: the build folder (build/python) persists, so rebuilds are incremental.
+# With the optional extras (plots, progress bar, pandas/xarray): the tests exercise them.
 $(VENV)/.installed: $(VENV)/.tools $(SOURCES)
-	$(PIP) install -q --no-build-isolation .
+	$(PIP) install -q --no-build-isolation ".[plot,progress,data]"
 	touch $@
 
 setup: $(VENV)/.installed

@@ -1,0 +1,262 @@
+"""End-to-end tests of the ``railvib`` command line, run as a subprocess.
+
+Until ``railvib.TrainModel`` lands, ``railvib run`` is driven through
+``tests/fake_train_model.py``, which installs a stand-in model with the same interface and
+then runs the real command line; once TrainModel exists the real ``railvib`` runs.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import railvib as rv
+from railvib import cli
+
+HERE = Path(__file__).parent
+RAILVIB = ([sys.executable, "-m", "railvib"] if hasattr(rv, "TrainModel")
+           else [sys.executable, str(HERE / "fake_train_model.py")])
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def railvib(*args, cwd):
+    return subprocess.run([*RAILVIB, *map(str, args)], cwd=cwd, capture_output=True, text=True)
+
+
+def bad_input(result, *needles):
+    """Exit 2, every needle in the message, and no traceback."""
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    assert "Traceback" not in result.stderr
+    for needle in needles:
+        assert needle in result.stderr, result.stderr
+
+
+@pytest.fixture(scope="module")
+def default_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("run")
+    return railvib("run", "--out", "out", cwd=folder), folder / "out"
+
+
+def test_default_run_prints_the_table_and_writes_readable_files(default_run):
+    result, out = default_run
+    assert result.returncode == 0, result.stderr
+    # Header: the speed, the passby time of one 23 m Mk 3 at 25 m/s (0.92 s) and v0.
+    assert "speed 25 m/s" in result.stdout and "T = 0.92 s" in result.stdout and "v0 = 1e-09 m/s" in result.stdout
+    for receiver in ("receiver 5 m", "receiver 10 m", "receiver 20 m"):
+        assert receiver in result.stdout
+    # One row per band from 1 to 80 Hz (20 bands) after the two header lines.
+    rows = [line for line in result.stdout.splitlines() if line.strip() and line.split()[0] in ("1", "80", "16")]
+    assert len(rows) == 3
+    with (out / "levels.csv").open() as stream:
+        table = list(csv.DictReader(stream))
+    assert len(table) == 3 * 20
+    assert {float(r["distance [m]"]) for r in table} == {5.0, 10.0, 20.0}
+    document = json.loads((out / "levels.json").read_text())
+    assert document["distances"] == [5.0, 10.0, 20.0] and document["reference_velocity"] == 1e-9
+    assert np.shape(document["speeds"][0]["level_total"]) == (3, 20)
+    resolved = tomllib.loads((out / "scenario.toml").read_text())
+    assert resolved["speeds"] == [25.0] and resolved["track"]["ballast_mass"] == 3300.0
+    assert (out / "levels_25mps.png").read_bytes()[:8] == PNG_SIGNATURE
+
+
+def test_the_levels_plot_opens_and_has_one_line_per_curve(default_run):
+    matplotlib_image = pytest.importorskip("matplotlib.image")
+    _, out = default_run
+    pixels = matplotlib_image.imread(out / "levels_25mps.png")
+    # 7 x 4.5 inches at 120 dpi, RGBA.
+    assert pixels.shape == (540, 840, 4)
+    # Not blank: the curves put several distinct colours on the canvas.
+    assert len(np.unique(pixels.reshape(-1, 4)[:, :3].round(2), axis=0)) > 20
+
+
+def test_resolved_scenario_rerun_gives_identical_results(default_run, tmp_path):
+    _, out = default_run
+    again = railvib("run", out / "scenario.toml", "--out", tmp_path / "again", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert (tmp_path / "again" / "levels.csv").read_text() == (out / "levels.csv").read_text()
+    assert (tmp_path / "again" / "levels.json").read_text() == (out / "levels.json").read_text()
+    # Re-resolving changes no value but the output folder (the comments say where values came from).
+    first = tomllib.loads((out / "scenario.toml").read_text())
+    second = tomllib.loads((tmp_path / "again" / "scenario.toml").read_text())
+    assert first["outputs"].pop("folder") == "out"
+    assert second["outputs"].pop("folder") == str(tmp_path / "again")
+    assert first == second
+
+
+def test_command_line_overrides_reach_the_results(tmp_path):
+    result = railvib("run", "--speeds", 25, 60, "--distances", 8, "--v0", 5e-8, "--out", "o", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    document = json.loads((tmp_path / "o" / "levels.json").read_text())
+    assert [s["speed"] for s in document["speeds"]] == [25.0, 60.0]
+    assert document["distances"] == [8.0] and document["reference_velocity"] == 5e-8
+    assert (tmp_path / "o" / "levels_60mps.png").exists()
+    # Output is not a terminal here: no progress bar on stderr.
+    assert "speeds:" not in result.stderr and "%|" not in result.stderr
+
+
+WRONG_KEY = '[ground]\nprest = "sheng2004"\n'
+NU = """[ground]
+[[ground.layers]]
+thickness = 2.0
+young_modulus = 30e6
+poisson_ratio = 0.6
+density = 1550
+[ground.halfspace]
+young_modulus = 360e6
+poisson_ratio = 0.49
+density = 2000
+"""
+
+
+@pytest.mark.parametrize("text, needles", [
+    (WRONG_KEY, ["ground.prest", "did you mean 'preset'"]),
+    (NU, ["ground.layers[0].poisson_ratio", "(-1, 0.5)", "0.6"]),
+    (NU.replace("thickness = 2.0", "thickness = -2.0").replace("0.6", "0.4"),
+     ["ground.layers[0].thickness", "> 0 [m]", "-2.0"]),
+    ("[ground\npreset = 1\n", ["not valid TOML", "line 1"]),
+], ids=["unknown key", "poisson 0.6", "negative thickness", "malformed"])
+def test_bad_scenario_files_exit_2_naming_file_and_key(tmp_path, text, needles):
+    (tmp_path / "bad.toml").write_text(text)
+    bad_input(railvib("run", "bad.toml", cwd=tmp_path), "bad.toml", *needles)
+
+
+def test_missing_file_exits_2(tmp_path):
+    bad_input(railvib("run", "nowhere.toml", cwd=tmp_path), "nowhere.toml", "no such file")
+
+
+def test_every_error_in_a_file_is_reported_at_once(tmp_path):
+    text = NU.replace("thickness = 2.0", "thickness = -2.0") + 'speeds = 3\n[outputs]\nreference_velocty = 1\n'
+    # (speeds after [ground.halfspace] belongs to that table: an unknown key there too)
+    (tmp_path / "bad.toml").write_text(text)
+    result = railvib("run", "bad.toml", cwd=tmp_path)
+    bad_input(result, "ground.layers[0].thickness", "ground.layers[0].poisson_ratio", "ground.halfspace.speeds",
+              "outputs.reference_velocty", "did you mean 'reference_velocity'", "4 problems")
+
+
+def test_bad_command_line_exits_2(tmp_path):
+    assert railvib("run", "--speeds", "fast", cwd=tmp_path).returncode == 2
+    assert railvib("frobnicate", cwd=tmp_path).returncode == 2
+    bad_input(railvib("run", "--speeds", -5, cwd=tmp_path), "command line", "speeds[0]", "> 0 [m/s]")
+
+
+def test_presets_lists_every_preset_with_its_source(tmp_path):
+    result = railvib("presets", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    for names in rv.presets.names().values():
+        for name in names:
+            assert f"  {name}\n" in result.stdout
+    assert "Table 2" in result.stdout and "Table 5" in result.stdout
+    only = railvib("presets", "tracks", cwd=tmp_path).stdout
+    assert "sheng2004_slab" in only and "mk3" not in only
+
+
+@pytest.mark.parametrize("name, section", [("sheng2004", "ground"), ("sheng2004_slab", "track"),
+                                           ("mk3", "train"), ("sheng2004_single_axle", "train")])
+def test_show_prints_toml_that_builds_the_preset(tmp_path, name, section):
+    from railvib.scenario import parse_scenario
+    result = railvib("show", name, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    # The single axle has no length (the paper gives none), so T must be given.
+    document = {**tomllib.loads(result.stdout), "outputs": {"passby_time": 1.0}}
+    scenario = parse_scenario(document, source="shown")
+    if section == "ground":
+        built, preset = scenario.build_ground(), rv.presets.ground(name)
+        assert built.layers == preset.layers and built.halfspace == preset.halfspace
+    elif section == "track":
+        assert scenario.build_track() == rv.presets.track(name)
+    else:
+        assert scenario.build_train().vehicles[0] == rv.presets.vehicle(name)
+
+
+def test_show_roughness_gives_band_levels_that_match_the_preset(tmp_path):
+    from railvib.scenario import parse_scenario
+    result = railvib("show", "fra_class_6", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    spectrum = parse_scenario(tomllib.loads(result.stdout)).build_roughness()
+    reference = rv.roughness.preset("fra_class_6")
+    wavelengths = reference.band_wavelengths()
+    # The levels are printed to 3 decimals: 5e-4 dB is the rounding.
+    np.testing.assert_allclose(spectrum.band_levels(wavelengths), reference.band_levels(wavelengths), atol=5e-4)
+
+
+def test_show_unknown_preset_exits_2_with_a_hint(tmp_path):
+    bad_input(railvib("show", "mk4", cwd=tmp_path), "unknown preset 'mk4'", "did you mean 'mk3'")
+
+
+def test_dispersion_writes_table_csv_and_png(tmp_path):
+    result = railvib("dispersion", "--max-frequency", 40, "--modes", 2, "--out", "d", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "cut-on" in result.stdout
+    with (tmp_path / "d" / "dispersion.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 200
+    # At 40 Hz the Table 2 ground's fundamental mode runs near the layer's Rayleigh speed
+    # (77 m/s), above it and below the layer's shear speed (81 m/s): the short-wave limit.
+    assert 77.0 < float(rows[-1]["mode 0 phase velocity [m/s]"]) < 81.1
+    assert (tmp_path / "d" / "dispersion.png").read_bytes()[:8] == PNG_SIGNATURE
+
+
+def test_dispersion_of_a_winkler_bed_is_bad_input(tmp_path):
+    (tmp_path / "w.toml").write_text("[ground.winkler]\nstiffness = 1e8\n")
+    bad_input(railvib("dispersion", "w.toml", cwd=tmp_path), "w.toml", "layered ground")
+
+
+def test_ground_describes_the_preset(tmp_path):
+    result = railvib("ground", cwd=tmp_path)
+    assert result.returncode == 0 and "surface compliance" in result.stdout
+    bad_input(railvib("ground", "--ground", "clay", cwd=tmp_path), "unknown ground preset 'clay'")
+
+
+# -- in-process: the parts a subprocess cannot steer -----------------------------------------
+
+
+def test_run_without_a_prediction_exits_1_with_a_clear_message(monkeypatch, capsys, tmp_path):
+    # The fallback until TrainModel lands (to be removed at the merge).
+    monkeypatch.delattr(rv, "TrainModel", raising=False)
+    assert cli.main(["run", "--out", str(tmp_path / "o")]) == 1
+    assert "not available in this build" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+def test_paper_without_the_module_exits_1(monkeypatch, capsys, tmp_path):
+    import builtins
+    real_import = builtins.__import__
+
+    def no_paper(name, globals=None, locals=None, fromlist=(), level=0):
+        if name == "paper" and level == 1:
+            raise ImportError("no railvib.paper")
+        return real_import(name, globals, locals, fromlist, level)
+    monkeypatch.setattr(builtins, "__import__", no_paper)
+    assert cli.main(["paper", "--out", str(tmp_path)]) == 1
+    assert "not available in this build" in capsys.readouterr().err
+
+
+def test_unexpected_errors_exit_1_without_traceback(monkeypatch, capsys):
+    def broken(args):
+        raise RuntimeError("boom")
+    monkeypatch.setattr(cli, "_presets_command", broken)
+    assert cli.main(["presets"]) == 1
+    err = capsys.readouterr().err
+    assert "RuntimeError: boom" in err and "Traceback" not in err
+
+
+def test_predict_that_ignores_v0_and_T_is_re_referenced():
+    # A predict without bands/reference_velocity/passby_time keywords: levels are shifted by
+    # 20 lg(v0_old / v0) + 10 lg(T_old / T) and the bands cut to the scenario's.
+    class Model:
+        def predict(self, speed, distances, roughness):
+            centres = 10.0 ** (np.arange(0, 25) / 10)
+            ones = np.zeros((len(distances), centres.size))
+            return type("P", (), dict(band_centres=centres, level_total=ones, level_quasistatic=ones - 1,
+                                      level_dynamic=ones - 2, passby_time=2.0, reference_velocity=1e-9))()
+    p = cli._predict(Model(), 25.0, [5.0], None, (1.0, 80.0), 1e-8, 0.5)
+    assert p.band_centres.size == 20 and p.reference_velocity == 1e-8 and p.passby_time == 0.5
+    # -20 dB for a 10x larger v0, +6.02 dB for a 4x shorter T.
+    np.testing.assert_allclose(p.level_total, -20 + 10 * np.log10(4.0), rtol=0, atol=1e-12)
