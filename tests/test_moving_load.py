@@ -273,11 +273,6 @@ def test_bad_input_names_the_parameter():
         tg.rail_receptance_line(5.0, 10.0, half_length=0.0)
 
 
-def test_layered_ground_is_not_yet_under_a_track():
-    with pytest.raises(NotImplementedError, match="LayeredGroundUnderTrack"):
-        rv.TrackGround(rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004"))
-
-
 def test_unconverged_grid_warns(monkeypatch):
     monkeypatch.setattr(track_ground, "MAX_GRID_SIZE", 64)
     tg = lighter_on_winkler()
