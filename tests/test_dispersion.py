@@ -295,7 +295,7 @@ def test_secular_function_rejects_the_radiating_range():
 def test_command_line_prints_the_dispersion_table(capsys):
     from railvib.cli import main
 
-    assert main(["run"]) == 0
+    assert main(["ground"]) == 0
     out = capsys.readouterr().out
     assert "dispersion curves of the undamped ground" in out
     row = next(line for line in out.splitlines() if line.strip().startswith("13.0") and "-" in line)

@@ -142,7 +142,8 @@ def _fields(cls) -> tuple:
 
 def _required_fields(cls) -> tuple:
     from dataclasses import MISSING
-    return tuple(f.name for f in fields(cls) if f.init and f.default is MISSING and f.default_factory is MISSING)
+    return tuple(f.name for f in fields(cls) if f.init and (f.default is MISSING or f.default is None)
+                 and f.default_factory is MISSING)
 
 
 # -- errors -----------------------------------------------------------------------------------
@@ -229,7 +230,7 @@ class _Checker:
         if value not in accepted:
             close = difflib.get_close_matches(str(value), list(accepted), n=1, cutoff=0.6)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            self.error(path, f"{_shown(value)} is not accepted{hint}; accepted: {', '.join(map(repr, accepted))}")
+            self.error(path, f"{value!r} is not accepted{hint}; accepted: {', '.join(map(repr, accepted))}")
             return None
         return value
 
@@ -749,7 +750,9 @@ def _read_parameters(check: _Checker, table: dict, where: str, types: dict, pres
         if isinstance(old, dict) and isinstance(value, dict) and set(value) <= set(old):
             value = {**old, **value}
         merged[key] = value
-    defaults = {f.name: f.default for f in fields(cls) if f.init and f.name not in _required_fields(cls)}
+    # Track classes default every field to None (meaning "required"): only real defaults count.
+    defaults = {f.name: f.default for f in fields(cls)
+                if f.init and f.name not in _required_fields(cls) and f.default is not None}
     merged = {**defaults, **merged}
     values = {}
     for key in accepted:

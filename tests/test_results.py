@@ -1,0 +1,126 @@
+"""Results writers (CSV, JSON), pandas/xarray views and NetCDF, and the plots."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import railvib as rv
+from railvib import results
+from fake_train_model import FakePrediction
+
+CENTRES = 10.0 ** (np.arange(0, 4) / 10)          # 1 to 2 Hz, four bands
+DISTANCES = np.array([5.0, 10.0])
+
+
+def prediction(speed=25.0, offset=0.0):
+    total = np.array([[70.0, 71.0, 72.0, -np.inf], [60.0, 61.0, 62.0, 63.0]]) + offset
+    return FakePrediction(CENTRES, total, total - 3.0, total - 1.0, 0.92, 1e-9, speed, DISTANCES,
+                          np.array([1.0, 2.0, 3.0]), np.array([[1e-12, 2e-12, 3e-12], [4e-12, 5e-12, 6e-12]]))
+
+
+def test_csv_has_one_row_per_speed_receiver_band_with_units(tmp_path):
+    path = results.write_csv(tmp_path / "l.csv", [prediction(25.0), prediction(60.0, offset=5.0)])
+    with path.open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 2 * 2 * 4
+    row = rows[4 + 1]    # speed 25, receiver 10 m, band 1.25 Hz
+    assert row["speed [m/s]"] == "25.0" and row["distance [m]"] == "10.0" and row["band [Hz]"] == "1.25"
+    assert float(row["band centre [Hz]"]) == CENTRES[1] and float(row["level_total [dB]"]) == 61.0
+    assert float(rows[-1]["level_total [dB]"]) == 68.0 and float(rows[-1]["level_quasistatic [dB]"]) == 65.0
+
+
+def test_json_keeps_values_and_writes_minus_infinity_as_null(tmp_path):
+    path = results.write_json(tmp_path / "l.json", [prediction()], metadata={"title": "t"})
+    document = json.loads(path.read_text())
+    assert document["units"]["levels"] == "dB re 1e-09 m/s" and document["metadata"] == {"title": "t"}
+    entry = document["speeds"][0]
+    assert entry["level_total"][0] == [70.0, 71.0, 72.0, None]
+    assert entry["frequency"] == [1.0, 2.0, 3.0] and entry["spectrum_total"][1][2] == 6e-12
+
+
+def test_spectra_csv_only_when_there_are_spectra(tmp_path):
+    assert results.write_spectra_csv(tmp_path / "s.csv", prediction()).exists()
+    bare = type("Bare", (), dict(band_centres=CENTRES, level_total=np.zeros((2, 4)), level_quasistatic=np.zeros((2, 4)),
+                                 level_dynamic=np.zeros((2, 4)), passby_time=1.0, reference_velocity=1e-9))()
+    assert results.write_spectra_csv(tmp_path / "t.csv", bare, speeds=[25.0], distances=DISTANCES) is None
+    with pytest.raises(ValueError, match="distances"):
+        results.write_csv(tmp_path / "u.csv", bare, speeds=[25.0])
+
+
+def test_dataframe_is_long_format_with_units():
+    pytest.importorskip("pandas")
+    frame = results.to_dataframe([prediction(25.0), prediction(60.0)])
+    assert len(frame) == 16 and list(frame.columns[:4]) == ["speed", "distance", "band", "band_centre"]
+    assert frame.attrs["units"]["level_total"] == "dB re 1e-09 m/s"
+    assert frame.query("speed == 60 and distance == 5 and band == 1.6")["level_total"].item() == 72.0
+
+
+def test_xarray_dims_and_netcdf_round_trip(tmp_path):
+    xarray = pytest.importorskip("xarray")
+    data = results.to_xarray([prediction(25.0), prediction(60.0, offset=5.0)])
+    assert data["level_total"].dims == ("speed", "receiver", "band")
+    assert data["spectrum_total"].dims == ("speed", "receiver", "frequency")
+    assert data["level_total"].sel(speed=60.0, receiver=10.0).values[0] == 65.0
+    path = results.to_netcdf(tmp_path / "l.nc", [prediction(25.0), prediction(60.0, offset=5.0)])
+    with xarray.open_dataset(path) as back:
+        xarray.testing.assert_identical(back.load(), data)
+
+
+# -- plots --------------------------------------------------------------------------------
+
+
+def axes_of(figure):
+    assert len(figure.axes) == 1
+    return figure.axes[0]
+
+
+def test_levels_plot_shows_total_and_quasistatic_per_receiver(tmp_path):
+    plotting = pytest.importorskip("railvib.plotting")
+    pytest.importorskip("matplotlib")
+    axes = axes_of(plotting.plot_levels(prediction()))
+    assert axes.get_ylabel() == "vertical velocity level [dB re 1e-09 m/s]"
+    assert "[Hz]" in axes.get_xlabel()
+    labels = [line.get_label() for line in axes.get_lines()]
+    assert labels == ["5 m, total", "5 m, quasi-static", "10 m, total", "10 m, quasi-static"]
+    np.testing.assert_array_equal(axes.get_lines()[3].get_ydata(), prediction().level_quasistatic[1])
+
+
+def test_force_spectra_plot(tmp_path):
+    plotting = pytest.importorskip("railvib.plotting")
+    pytest.importorskip("matplotlib")
+    f = np.linspace(1, 80, 50)
+    force = np.stack([1e3 / f, 2e3 / f], axis=1) * (1 + 1j)
+    figure = plotting.plot_force_spectra(f, force, unit="N/m")
+    axes = axes_of(figure)
+    assert axes.get_ylabel() == "wheel-rail force amplitude [N/m]" and axes.get_xlabel() == "frequency [Hz]"
+    np.testing.assert_allclose(axes.get_lines()[1].get_ydata(), np.abs(force[:, 1]), rtol=1e-15)
+    assert plotting.save(figure, tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_dispersion_plot_has_one_curve_per_mode():
+    plotting = pytest.importorskip("railvib.plotting")
+    pytest.importorskip("matplotlib")
+    curves = rv.dispersion_curves(rv.presets.ground("sheng2004"), np.linspace(5, 30, 6), 2)
+    axes = axes_of(plotting.plot_dispersion(curves))
+    assert [line.get_label() for line in axes.get_lines()] == ["mode 0", "mode 1"]
+    assert axes.get_ylabel() == "phase velocity [m/s]"
+
+
+def test_displacement_along_the_track_on_a_winkler_bed(tmp_path):
+    plotting = pytest.importorskip("railvib.plotting")
+    pytest.importorskip("matplotlib")
+    # A Winkler bed at c = 0 (the cheap case): the rail line only, |w| peaking under the load.
+    track_ground = rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.WinklerFoundation(1e8, 1e5))
+    figure = plotting.plot_displacement_along_track(track_ground, 5.0, 0.0, 20.0)
+    axes = axes_of(figure)
+    magnitude = axes.get_lines()[0]
+    assert magnitude.get_label() == "rail: |w|" and axes.get_ylabel() == "displacement per unit load [m/N]"
+    x, w = magnitude.get_xdata(), magnitude.get_ydata()
+    # A standing load (c = 0) deflects the rail symmetrically: the peak sits at x = 0, to within
+    # the line's grid spacing (<= half_length/100 = 0.2 m).
+    assert abs(x[np.argmax(w)]) <= 0.2
+    plotting.save(figure, tmp_path / "d.png")
