@@ -20,7 +20,7 @@ $(EIGEN_HEADER):
 $(VENV)/.tools: $(EIGEN_HEADER)
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q "scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.24" "pytest>=7" "scipy>=1.10" "tomli-w>=1.0" "mpmath>=1.3" "cmake>=3.18" ninja
+	$(PIP) install -q "scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.24" "pytest>=7" "scipy>=1.10" "mpmath>=1.3" "cmake>=3.18" ninja
 	touch $@
 
 # No build isolation: the build folder (build/python) persists, so rebuilds are incremental.

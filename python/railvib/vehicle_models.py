@@ -172,6 +172,37 @@ class _ModelMatrices:
         return self._force()
 
 
+class _TwoBogieLayout:
+    """Masses and axle geometry shared by the two-bogie vehicles (types I and II)."""
+
+    body_mass: float
+    bogie_mass: float
+    wheelset_mass: float
+    bogie_centre_distance: float
+    bogie_wheelbase: float
+
+    @property
+    def total_mass(self) -> float:
+        """M_C + 2 M_B + 4 M_W [kg]."""
+        return self.body_mass + 2 * self.bogie_mass + 4 * self.wheelset_mass
+
+    @property
+    def lever_arms(self) -> np.ndarray:
+        """Wheelset positions ahead of the vehicle's centre [m]: (l_B+l_W, l_B-l_W, -l_B+l_W, -l_B-l_W)."""
+        lb, lw = 0.5 * self.bogie_centre_distance, 0.5 * self.bogie_wheelbase
+        return np.array([lb + lw, lb - lw, -lb + lw, -lb - lw])
+
+    @property
+    def static_axle_loads(self) -> np.ndarray:
+        """(M_C/4 + M_B/2 + M_W) g per wheelset [N] (g = 9.81 m/s^2)."""
+        return np.full(4, (self.body_mass / 4 + self.bogie_mass / 2 + self.wheelset_mass) * GRAVITY)
+
+    @property
+    def axle_offsets(self) -> np.ndarray:
+        """Distance of each wheelset behind the front end [m], leading first."""
+        return self._centred_offsets(self.lever_arms)
+
+
 @dataclass(frozen=True)
 class SingleAxleVehicle(_ModelMatrices, _RigidBodyVehicle):
     """A suspended mass on one wheelset (paper Section 5.1, Table 1).
@@ -252,7 +283,7 @@ def _bogie_type_fields(obj):
 
 
 @dataclass(frozen=True)
-class BogieVehicle(_ModelMatrices, _RigidBodyVehicle):
+class BogieVehicle(_TwoBogieLayout, _ModelMatrices, _RigidBodyVehicle):
     """Paper vehicle type I: car body, two bogies, four wheelsets, two suspension levels.
 
     Appendix A.1, Fig. 21, Eqs. A.3-A.10 (the Mk 3 coach of Table 5).
@@ -325,30 +356,9 @@ class BogieVehicle(_ModelMatrices, _RigidBodyVehicle):
         k2 = np.asarray(self.secondary_suspension.stiffness_at(omega), dtype=complex)
         return k1[:, None, None] * K1 + k2[:, None, None] * K2
 
-    @property
-    def total_mass(self) -> float:
-        """M_C + 2 M_B + 4 M_W [kg]."""
-        return self.body_mass + 2 * self.bogie_mass + 4 * self.wheelset_mass
-
-    @property
-    def lever_arms(self) -> np.ndarray:
-        """Wheelset positions ahead of the vehicle's centre [m]: (l_B+l_W, l_B-l_W, -l_B+l_W, -l_B-l_W)."""
-        lb, lw = 0.5 * self.bogie_centre_distance, 0.5 * self.bogie_wheelbase
-        return np.array([lb + lw, lb - lw, -lb + lw, -lb - lw])
-
-    @property
-    def static_axle_loads(self) -> np.ndarray:
-        """(M_C/4 + M_B/2 + M_W) g per wheelset [N] (g = 9.81 m/s^2)."""
-        return np.full(4, (self.body_mass / 4 + self.bogie_mass / 2 + self.wheelset_mass) * GRAVITY)
-
-    @property
-    def axle_offsets(self) -> np.ndarray:
-        """Distance of each wheelset behind the front end [m], leading first."""
-        return self._centred_offsets(self.lever_arms)
-
 
 @dataclass(frozen=True)
-class FreightBogieVehicle(_ModelMatrices, _RigidBodyVehicle):
+class FreightBogieVehicle(_TwoBogieLayout, _ModelMatrices, _RigidBodyVehicle):
     """Paper vehicle type II: a body on two bogies with one suspension level (body-bogie).
 
     Appendix A.2, Fig. 22, Eqs. A.11-A.17. The wheelsets are rigid in the bogie frames: a
@@ -402,27 +412,6 @@ class FreightBogieVehicle(_ModelMatrices, _RigidBodyVehicle):
             [0, 0, 0, 0, 0, 0]], dtype=float)
         k2 = np.asarray(self.suspension.stiffness_at(omega), dtype=complex)
         return k2[:, None, None] * K2
-
-    @property
-    def total_mass(self) -> float:
-        """M_C + 2 M_B + 4 M_W [kg]."""
-        return self.body_mass + 2 * self.bogie_mass + 4 * self.wheelset_mass
-
-    @property
-    def lever_arms(self) -> np.ndarray:
-        """Wheelset positions ahead of the vehicle's centre [m], leading first."""
-        lb, lw = 0.5 * self.bogie_centre_distance, 0.5 * self.bogie_wheelbase
-        return np.array([lb + lw, lb - lw, -lb + lw, -lb - lw])
-
-    @property
-    def static_axle_loads(self) -> np.ndarray:
-        """(M_C/4 + M_B/2 + M_W) g per wheelset [N] (g = 9.81 m/s^2)."""
-        return np.full(4, (self.body_mass / 4 + self.bogie_mass / 2 + self.wheelset_mass) * GRAVITY)
-
-    @property
-    def axle_offsets(self) -> np.ndarray:
-        """Distance of each wheelset behind the front end [m], leading first."""
-        return self._centred_offsets(self.lever_arms)
 
 
 @dataclass(frozen=True)
