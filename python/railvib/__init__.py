@@ -6,11 +6,13 @@ wavenumber-frequency domain. Conventions: :mod:`railvib.conventions`.
 
 from __future__ import annotations
 
-from . import presets, roughness
+from . import presets, roughness, spectra
+from .coupling import TrainModel, WheelRailResponse
 from .dispersion import DispersionCurves, dispersion_curves
 from .hertz_contact import HertzContact
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
 from .roughness import RoughnessSpectrum
+from .spectra import Prediction, predict
 from .strip_load import ground_under_track, strip_load_response, track_ground_stiffness
 from .suspensions import HystereticSpring, ParallelSpringDamper, SpringWithSeriesDamper
 from .third_octave_bands import ThirdOctaveBands
@@ -38,6 +40,7 @@ __all__ = [
     "MatrixVehicle",
     "MovingLoadResult",
     "ParallelSpringDamper",
+    "Prediction",
     "ResponseLine",
     "RoughnessSpectrum",
     "SingleAxleVehicle",
@@ -49,14 +52,18 @@ __all__ = [
     "TrackGround",
     "TrackStack",
     "Train",
+    "TrainModel",
     "TwoAxleWagon",
     "WavenumberGrid",
+    "WheelRailResponse",
     "WinklerFoundation",
     "dispersion_curves",
     "ground_under_track",
+    "predict",
     "presets",
     "rayleigh_wave_speed",
     "roughness",
+    "spectra",
     "strip_load_response",
     "track_ground_stiffness",
 ]

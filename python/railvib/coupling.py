@@ -1,0 +1,203 @@
+"""The wheel-rail coupling of a train on a track-ground system (paper Section 3, Eq. 17-22).
+
+A roughness harmonic ``z(x) = A exp(i beta x)`` under a train running at speed c > 0 excites
+every wheel-rail contact at ``Omega = c beta`` (Eq. 18); the l-th contact, at ``x = a_l + c t``,
+sees ``z~_l = A exp(i beta a_l)``. With the Hertz springs (Eq. 19) and the receptances of
+the train (Sigma_T, Eq. 10, wheelset displacement per force, downward) and of the rail in the
+moving frame (Sigma_R, Eq. 12-15, ``sigma^R_jk = w_R(a_j - a_k)``), the dynamic wheel-rail
+forces solve (Eq. 22)
+
+    (Sigma_T + Sigma_R + diag(1/k_H)) P = -z~,
+
+and the displacements of the wheelsets and of the rail at the contacts are (Eq. 20-21)
+``z_W = -Sigma_T P`` and ``z_R = Sigma_R P``; the contact compatibility
+``z_W = z_R + z~ + P/k_H`` (Eq. 19) then holds.
+
+Speed 0: there is no moving roughness; the excitation frequency is given directly and the
+input is the same displacement ``A`` at every wheel (in phase), so ``z~_l = A``.
+
+Negative excitation frequencies (both signs of Omega enter Eq. 33): every receptance at
+``-Omega`` is the complex conjugate of the one at ``+Omega`` (Sigma_W(-f) = conj Sigma_W(f),
+and ``w_R^{-Omega}(xi) = conj w_R^{Omega}(xi)`` because K_R(-beta, -omega) = conj K_R(beta,
+omega)), and so is the input for a real A: the response at ``-f`` is the conjugate of the one
+at ``f``. Frequency 0 is rejected (a free-floating vehicle has an infinite receptance there).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+from ._validation import finite_array, finite_number
+from .conventions import TWO_PI
+from .track_ground import TrackGround
+from .train import Train
+
+#: Default relative tolerance of the rail receptances used by the coupling: 1e-4 of the
+#: largest |w_R| changes a force by ~1e-4 relative (0.001 dB), far below any plotted or banded
+#: difference; the engine's 1e-6 costs 4-8x the wavenumber points at low frequency.
+COUPLING_TOLERANCE = 1e-4
+
+
+@dataclass(frozen=True)
+class WheelRailResponse:
+    """Dynamic wheel-rail forces and contact displacements for a roughness harmonic.
+
+    frequency: excitation frequencies Omega/2pi [Hz] (n_frequency,); speed [m/s];
+    roughness_amplitude A [m]; axle_positions a_l [m] (n_axles,), leading first.
+    roughness_input: z~_l [m] (n_frequency, n_axles), ``A exp(i Omega a_l / c)`` (c > 0) or
+    ``A`` (c = 0). force P_l [N] (positive in compression of the contact spring),
+    wheel_displacement z_W,l [m] and rail_displacement z_R,l [m] (positive downward): complex,
+    (n_frequency, n_axles), amplitudes of ``exp(i Omega t)``.
+    """
+
+    frequency: np.ndarray
+    speed: float
+    roughness_amplitude: complex
+    axle_positions: np.ndarray
+    roughness_input: np.ndarray
+    force: np.ndarray
+    wheel_displacement: np.ndarray
+    rail_displacement: np.ndarray
+    contact_stiffness: np.ndarray = field(repr=False)
+
+
+def _check_train(train) -> Train:
+    if not isinstance(train, Train):
+        raise ValueError(f"train must be a railvib.Train (vehicles in running order), got {type(train).__name__}")
+    if train.number_of_axles < 1:
+        raise ValueError("train must have at least one axle")
+    return train
+
+
+def _excitation_frequencies(frequency) -> np.ndarray:
+    f = finite_array("frequency [Hz]", frequency)
+    if f.ndim > 1:
+        raise ValueError("frequency must be a number or a 1D array [Hz]")
+    f = np.atleast_1d(f)
+    if f.size == 0:
+        raise ValueError("frequency must not be empty [Hz]")
+    if np.any(f == 0):
+        raise ValueError("frequency must be non-zero [Hz]: the dynamic wheel-rail forces vanish at 0 Hz "
+                         "(a free-floating vehicle has an infinite receptance there)")
+    return f
+
+
+def _solve(coupling: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve a batch of (M, M) systems against (M,) right-hand sides: (n, M, M), (n, M) -> (n, M)."""
+    return np.linalg.solve(coupling, rhs[..., None])[..., 0]
+
+
+class TrainModel:
+    """A train on a track-ground system: ``TrainModel(train, track_ground)``.
+
+    train: :class:`railvib.Train` (vehicles in running order, leading first).
+    track_ground: :class:`railvib.TrackGround`. tolerance: relative accuracy asked of the rail
+    receptances (see :data:`COUPLING_TOLERANCE`).
+    """
+
+    def __init__(self, train: Train, track_ground: TrackGround, *, tolerance: float = COUPLING_TOLERANCE):
+        self.train = _check_train(train)
+        if not isinstance(track_ground, TrackGround):
+            raise ValueError(f"track_ground must be a railvib.TrackGround, got {type(track_ground).__name__}")
+        self.track_ground = track_ground
+        self.tolerance = finite_number("tolerance", tolerance, minimum=0.0, maximum=0.1, minimum_inclusive=False)
+        positions = np.asarray(train.axle_positions, dtype=float)
+        self._positions = positions
+        self._distances, index = np.unique(positions[:, None] - positions[None, :], return_inverse=True)
+        self._distance_index = index.reshape(positions.size, positions.size)
+        self._contact = np.asarray(train.contact_stiffness, dtype=float)
+
+    @property
+    def axle_positions(self) -> np.ndarray:
+        """a_l [m] at t = 0, leading first."""
+        return self._positions.copy()
+
+    # ------------------------------------------------------------------ receptances
+    def rail_receptance_matrix(self, frequency, speed) -> np.ndarray:
+        """Sigma_R(Omega) (paper Eq. 12-15) [m/N] for frequencies [Hz] of either sign (non-zero),
+        shape (n_frequency, M, M): one rail-receptance evaluation per |frequency| at the
+        distinct axle distances."""
+        f = _excitation_frequencies(frequency)
+        values = self._unique_rail_receptances(np.abs(f), speed)
+        values = np.where((f < 0)[:, None], np.conj(values), values)
+        return values[:, self._distance_index]
+
+    def _unique_rail_receptances(self, positive_frequency, speed) -> np.ndarray:
+        """w_R(f, c, a_j - a_k) at the distinct distances, (n_frequency, n_distances)."""
+        values = self.track_ground.rail_receptance(positive_frequency, speed, self._distances,
+                                                   tolerance=self.tolerance)
+        return np.asarray(values).reshape(positive_frequency.size, self._distances.size)
+
+    def _coupling_matrix(self, frequency, rail_matrix) -> np.ndarray:
+        """Sigma_T + Sigma_R + diag(1/k_H) (paper Eq. 22), (n, M, M)."""
+        train = self.train.receptance(frequency)
+        with np.errstate(divide="ignore"):
+            compliance = np.where(np.isinf(self._contact), 0.0, 1.0 / self._contact)
+        return train + rail_matrix + np.diag(compliance)[None], train
+
+    # ------------------------------------------------------------------ Eq. 22
+    def wheel_rail_response(self, frequency, speed, roughness_amplitude=1e-4) -> WheelRailResponse:
+        """Dynamic wheel-rail forces for the roughness harmonic ``A exp(i beta x)`` (paper Eq. 22).
+
+        frequency: excitation frequencies Omega/2pi [Hz], non-zero, any sign (number or 1D);
+        speed c [m/s] >= 0: for c > 0 the harmonic has beta = Omega/c and reaches axle l with
+        the phase ``exp(i beta a_l)`` (Eq. 17-18); for c = 0 every wheel gets the same input A
+        (in phase). roughness_amplitude: A [m] (complex allowed), 0.1 mm by default (the
+        paper's Figs. 2-4 and 8-11). Returns a :class:`WheelRailResponse`.
+        """
+        f = _excitation_frequencies(frequency)
+        c = finite_number("speed [m/s]", speed, minimum=0.0)
+        try:
+            amplitude = complex(roughness_amplitude)
+        except (TypeError, ValueError):
+            raise ValueError(f"roughness_amplitude [m] must be a number, got {roughness_amplitude!r}") from None
+        if not np.isfinite(amplitude):
+            raise ValueError(f"roughness_amplitude [m] must be finite, got {roughness_amplitude!r}")
+        rail = self.rail_receptance_matrix(f, c)
+        coupling, train = self._coupling_matrix(f, rail)
+        if c > 0:
+            z = amplitude * np.exp(1j * (TWO_PI * f / c)[:, None] * self._positions[None, :])
+        else:
+            z = np.full((f.size, self._positions.size), amplitude, dtype=complex)
+        force = _solve(coupling, -z)
+        wheel = -np.einsum("nij,nj->ni", train, force)
+        rail_displacement = np.einsum("nij,nj->ni", rail, force)
+        return WheelRailResponse(frequency=f, speed=c, roughness_amplitude=amplitude,
+                                 axle_positions=self.axle_positions, roughness_input=z, force=force,
+                                 wheel_displacement=wheel, rail_displacement=rail_displacement,
+                                 contact_stiffness=self._contact.copy())
+
+    # ------------------------------------------------------------------ for the spectra
+    def _reduced_forces(self, omega, speed, table_frequency, table_values) -> np.ndarray:
+        """Q_l(Omega) = P_l(Omega) exp(-i beta a_l) for a unit harmonic (A = 1), (n, M).
+
+        omega: excitation angular frequencies [rad/s], any sign, |omega| inside the table;
+        the rail receptances at the distinct distances are interpolated (linear in log f, real
+        and imaginary parts) from ``table_values`` (n_table, n_distances) on the positive
+        ``table_frequency`` [Hz]; the train receptance and the phases exp(-i beta (a_l - a_k))
+        are exact at every omega. Substituting P = Q exp(i beta a) in Eq. 22 gives
+        ``sum_k C_lk exp(-i beta (a_l - a_k)) Q_k = -1``: the fast phase of the roughness along
+        the train drops out of Q, which leaves it smooth in Omega.
+        """
+        f = omega / TWO_PI
+        magnitude = np.abs(f)
+        x = np.log(magnitude)
+        grid = np.log(table_frequency)
+        rail = np.empty((f.size, self._distances.size), dtype=complex)
+        for j in range(self._distances.size):
+            rail[:, j] = (np.interp(x, grid, table_values[:, j].real)
+                          + 1j * np.interp(x, grid, table_values[:, j].imag))
+        rail = np.where((f < 0)[:, None], np.conj(rail), rail)
+        coupling, _ = self._coupling_matrix(f, rail[:, self._distance_index])
+        beta = omega / speed
+        phase = np.exp(-1j * beta[:, None, None] * (self._positions[:, None] - self._positions[None, :])[None])
+        return _solve(coupling * phase, -np.ones((f.size, self._positions.size), dtype=complex))
+
+    def predict(self, speed, distances, roughness, **options):
+        """Ground vibration at fixed points beside the track (paper Eq. 24-35):
+        see :func:`railvib.spectra.predict`."""
+        from .spectra import predict
+        return predict(self, speed, distances, roughness, **options)

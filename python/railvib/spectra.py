@@ -1,0 +1,381 @@
+"""Ground vibration spectra at fixed points beside the track (paper Section 4, Eq. 24-35).
+
+For a unit roughness harmonic ``exp(i beta x)`` at ``Omega = c beta`` the axles carry the
+forces ``P_l(Omega)`` (paper Eq. 22, :mod:`railvib.coupling`). Transforming the moving-frame
+response (Eq. 23) in time at the fixed point (x = 0, y) gives (DESIGN.md 3.6)
+
+    S(f; Omega) = (1/c) U(beta*, y, 2 pi f) sum_l P_l(Omega) exp(-i beta* a_l),
+    beta* = (Omega - 2 pi f) / c,    U = T_G H,
+
+so the ground is needed only at the observation frequency. The passby energy spectrum of
+the displacement [m^2/Hz^2] is (Eq. 33)
+
+    P_w(f) = int |S(f; Omega)|^2 P_z(Omega / (2 pi c)) dn  +  |S_qs(f)|^2,
+
+the integral over both signs of Omega (the paper's sum over k >= 1 of the two terms
+``Omega_k`` and ``-Omega_k`` times ``P_z(beta_k) Delta beta / 2 pi``), P_z the TWO-sided
+roughness PSD per cycle/m (``RoughnessSpectrum.two_sided_psd``, one-sided G_n = 2 P_z); the
+quasi-static part S_qs is S with Omega = 0 and P_l = the static axle loads. Velocity and
+acceleration multiply by (2 pi f)^2 and (2 pi f)^4 (Eq. 34-35). A band level over the passby
+time T is ``10 lg(2 int_band (2 pi f)^2 P_w df / (T v0^2))`` (the factor 2 counts f < 0;
+P_w is even in f); the exposure level uses T0 = 1 s instead of T.
+
+How the integral is evaluated (all choices automatic, each checked by refinement in
+``tests/test_spectra.py``):
+
+1. Reduced forces. With ``P_l = Q_l exp(i beta a_l)``, ``sum_l P_l exp(-i beta* a_l) =
+   sum_l Q_l exp(i 2 pi f a_l / c)``: the phase of the roughness along the train drops out,
+   and Q (:meth:`TrainModel._reduced_forces`) is smooth in Omega. It is solved exactly at every
+   quadrature node from the exact train receptance and phases, with the rail receptances at
+   the distinct axle distances interpolated from ONE table on a logarithmic grid of positive
+   excitation frequencies (``force_points_per_decade``; negative Omega by conjugation). That
+   table is the only call on the moving-load engine.
+2. Quadrature in beta* per observation frequency (dn = d beta* / 2 pi): midpoint cells of
+   width ``k_s / quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the
+   slowest Rayleigh speed of the ground: every propagating wave lies inside, and the damped
+   Rayleigh peaks, of relative width ~ eta/2, get >= 3 cells) and cells of width
+   ``min(4 k_s / quadrature_points, 0.25 / y_max)`` out to ``2 k_s + 12 / y_min``, beyond which
+   |U|^2 has decayed like exp(-2 |beta*| y) by more than e^-24. Nodes where P_z = 0 (outside
+   the roughness range) are dropped, so Omega = 0 is never a node.
+3. Observation frequencies: the smooth ground and force factors
+   ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` are computed at
+   ``frequencies_per_band`` log-spaced points per band and interpolated (log D_ll and the
+   coherence D_lm / sqrt(D_ll D_mm), linear in log f); the fast array factor
+   ``exp(i 2 pi f (a_l - a_m)/c)`` is applied exactly on a fine grid of spacing
+   ``c / (16 x axle span)`` before the band integration (trapezoid with the edges inserted).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+from ._validation import finite_array, finite_number
+from .conventions import REFERENCE_VELOCITY, TWO_PI
+from .layered_ground import LayeredGround
+from .roughness import RoughnessSpectrum
+from .strip_load import strip_load_response
+from .third_octave_bands import ThirdOctaveBands, _bands, decibels, integrate_bands
+
+#: Band centres the prediction can compute [Hz] (IEC 61260-1 base-10): 1 to 250 Hz.
+FREQUENCY_RANGE = (1.0, 250.0)
+#: Reference time of the exposure level [s].
+REFERENCE_TIME = 1.0
+#: Defaults of the discretisation (module docstring); converged to < 0.1 dB in the tests.
+FREQUENCIES_PER_BAND = 4
+QUADRATURE_POINTS = 48
+FORCE_POINTS_PER_DECADE = 40
+GROUND_TOLERANCE = 1e-4
+#: exp(-2 |beta*| y) beyond 2 k_s + DECAY / y_min is below e^-24 (1e-10).
+DECAY = 12.0
+#: Points per period of the fastest array-factor phase exp(i 2 pi f span / c).
+PHASE_POINTS = 16
+
+CONVENTIONS = ("exp(+i omega t); f~(beta) = int f(x) exp(-i beta x) dx; z down; train in +x, axle l at "
+               "x = a_l + c t, receivers at x = 0; P_z two-sided roughness PSD per cycle/m (G_n = 2 P_z); "
+               "P_w passby energy spectrum [m^2/Hz^2] even in f; band level "
+               "10 lg(2 int_band (2 pi f)^2 P_w df / (T v0^2)) dB re v0; exposure level with T0 = 1 s")
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """Vertical ground vibration at fixed points beside the track for one passby.
+
+    band_centres [Hz] (exact, 10^(k/10)) and band_nominal [Hz] (n_bands,); level_total,
+    level_quasistatic, level_dynamic: velocity levels [dB re reference_velocity] averaged over
+    passby_time [s], (n_receivers, n_bands); exposure_total, exposure_quasistatic,
+    exposure_dynamic: the same energies over reference_time = 1 s (independent of T).
+    frequency [Hz] (n_frequency,) and displacement_total, displacement_quasistatic,
+    displacement_dynamic: the passby energy spectra P_w [m^2/Hz^2] (n_receivers, n_frequency)
+    (paper Eq. 33; velocity and acceleration spectra as properties, Eq. 34-35).
+    speed [m/s], distances [m] (the receivers' offsets y from the track centreline, at x = 0),
+    roughness, train, track, ground: the inputs; settings: the discretisation used;
+    conventions: how to read the numbers.
+    """
+
+    band_centres: np.ndarray
+    band_nominal: np.ndarray
+    level_total: np.ndarray
+    level_quasistatic: np.ndarray
+    level_dynamic: np.ndarray
+    exposure_total: np.ndarray
+    exposure_quasistatic: np.ndarray
+    exposure_dynamic: np.ndarray
+    passby_time: float
+    reference_velocity: float
+    frequency: np.ndarray
+    displacement_total: np.ndarray
+    displacement_quasistatic: np.ndarray
+    displacement_dynamic: np.ndarray
+    speed: float
+    distances: np.ndarray
+    roughness: RoughnessSpectrum = field(repr=False)
+    train: object = field(repr=False)
+    track: object = field(repr=False)
+    ground: object = field(repr=False)
+    settings: dict = field(default_factory=dict)
+    reference_time: float = REFERENCE_TIME
+    conventions: str = CONVENTIONS
+
+    @property
+    def velocity_total(self) -> np.ndarray:
+        """(2 pi f)^2 P_w [(m/s)^2/Hz^2] (paper Eq. 34)."""
+        return (TWO_PI * self.frequency) ** 2 * self.displacement_total
+
+    @property
+    def velocity_quasistatic(self) -> np.ndarray:
+        return (TWO_PI * self.frequency) ** 2 * self.displacement_quasistatic
+
+    @property
+    def velocity_dynamic(self) -> np.ndarray:
+        return (TWO_PI * self.frequency) ** 2 * self.displacement_dynamic
+
+    @property
+    def acceleration_total(self) -> np.ndarray:
+        """(2 pi f)^4 P_w [(m/s^2)^2/Hz^2] (paper Eq. 35)."""
+        return (TWO_PI * self.frequency) ** 4 * self.displacement_total
+
+    def levels(self, bands, part: str = "total", passby_time: Optional[float] = None) -> np.ndarray:
+        """Velocity levels [dB re reference_velocity] in other bands (inside the computed
+        frequency range, else ValueError naming ``bands``); part: "total", "quasistatic" or
+        "dynamic"; passby_time [s] (this prediction's by default)."""
+        spectra = {"total": self.displacement_total, "quasistatic": self.displacement_quasistatic,
+                   "dynamic": self.displacement_dynamic}
+        if part not in spectra:
+            raise ValueError(f"part must be 'total', 'quasistatic' or 'dynamic', got {part!r}")
+        time = self.passby_time if passby_time is None else finite_number(
+            "passby_time [s]", passby_time, minimum=0.0, minimum_inclusive=False)
+        energy = _band_energy(self.frequency, spectra[part], _bands(bands))
+        return decibels(energy / time, self.reference_velocity)
+
+
+def _band_energy(frequency, displacement, bands) -> np.ndarray:
+    """2 int_band (2 pi f)^2 P_w df [m^2/s], (n_receivers, n_bands)."""
+    return 2.0 * integrate_bands(frequency, (TWO_PI * frequency) ** 2 * displacement, bands)
+
+
+def _slowest_wave_speed(ground) -> float:
+    speeds = [layer.rayleigh_wave_speed for layer in ground.layers]
+    if ground.halfspace is not None:
+        speeds.append(ground.halfspace.rayleigh_wave_speed)
+    return float(min(speeds))
+
+
+def _cells(lower: float, upper: float, width: float):
+    """Midpoints and widths of equal cells of width <= ``width`` on [lower, upper]."""
+    count = max(1, int(np.ceil((upper - lower) / width - 1e-9)))
+    edges = np.linspace(lower, upper, count + 1)
+    return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+
+
+def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, points: int):
+    """beta* quadrature nodes and weights [rad/m] for one observation frequency (docstring 2)."""
+    k_s = omega / slow
+    inner, outer = 2.0 * k_s, 2.0 * k_s + DECAY / y_min
+    fine = k_s / points
+    coarse = min(4.0 * fine, 0.25 / y_max)
+    mid, w_mid = _cells(-inner, inner, fine)
+    right, w_right = _cells(inner, outer, coarse)
+    nodes = np.concatenate([-right[::-1], mid, right])
+    weights = np.concatenate([w_right[::-1], w_mid, w_right])
+    return nodes, weights
+
+
+@dataclass(frozen=True)
+class _Settings:
+    frequencies_per_band: int
+    quadrature_points: int
+    force_points_per_decade: int
+    ground_tolerance: float
+
+
+def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpectrum, bands: ThirdOctaveBands,
+             settings: _Settings, slow: float):
+    """The passby energy spectra on a fine frequency grid (module docstring).
+
+    offsets y [m] (y = 0 allowed here, e.g. for a Winkler bed); returns frequency (n_f,),
+    dynamic and quasi-static P_w (n_y, n_f) and a timing breakdown [s].
+    """
+    import time
+    timing = {}
+    tg = model.track_ground
+    ground = tg.ground
+    half_width = 0.5 * tg.track.as_stack().contact_width
+    positions = model._positions
+    loads = np.asarray(model.train.static_axle_loads, dtype=float)
+    c = speed
+    y = np.atleast_1d(offsets).astype(float)
+    positive = y[y > 0]
+    y_min = float(positive.min()) if positive.size else 1.0
+    y_max = float(positive.max()) if positive.size else 1.0
+    n_lo, n_hi = roughness.wavenumber_range
+
+    # coarse observation frequencies: log-spaced, covering every band's edges
+    k0, k1 = int(bands.indices[0]), int(bands.indices[-1])
+    per = settings.frequencies_per_band
+    coarse = 10.0 ** ((k0 - 0.5 + np.arange((k1 - k0 + 1) * per + 1) / per) / 10.0)
+
+    # 1. quadrature nodes per coarse frequency, restricted to where P_z > 0
+    t0 = time.perf_counter()
+    node_sets = []
+    for f in coarse:
+        omega = TWO_PI * f
+        beta_star, weight = _nodes(omega, c, slow, y_min, y_max, settings.quadrature_points)
+        big_omega = omega + c * beta_star
+        n = np.abs(big_omega) / (TWO_PI * c)
+        keep = (n >= n_lo) & (n <= n_hi) & (big_omega != 0)
+        node_sets.append((beta_star[keep], weight[keep], big_omega[keep]))
+    all_omega = np.concatenate([s[2] for s in node_sets]) if node_sets else np.zeros(0)
+    timing["nodes"] = time.perf_counter() - t0
+
+    # 2. one table of rail receptances at the distinct axle distances
+    t0 = time.perf_counter()
+    if all_omega.size:
+        f_lo = np.abs(all_omega).min() / TWO_PI
+        f_hi = np.abs(all_omega).max() / TWO_PI
+        count = max(2, int(np.ceil(np.log10(f_hi / f_lo) * settings.force_points_per_decade)) + 1)
+        table_frequency = np.geomspace(f_lo, f_hi, count) if f_hi > f_lo else np.array([f_lo, f_lo * 1.0001])
+        table = model._unique_rail_receptances(table_frequency, c)
+    timing["rail_receptances"] = time.perf_counter() - t0
+    timing["rail_receptance_frequencies"] = int(table_frequency.size) if all_omega.size else 0
+
+    # 3. per coarse frequency: ground at omega for all nodes, forces, D_lm and quasi-static
+    t_ground = t_force = t_sum = 0.0
+    n_axles = positions.size
+    D = np.zeros((coarse.size, y.size, n_axles, n_axles), dtype=complex)
+    g_qs = np.zeros((coarse.size, y.size))
+    for i, (f, (beta_star, weight, big_omega)) in enumerate(zip(coarse, node_sets)):
+        omega = TWO_PI * f
+        t0 = time.perf_counter()
+        betas = np.concatenate([beta_star, [-omega / c]])
+        _, transfer = tg.rail_stiffness(betas, f)
+        H = strip_load_response(ground, betas, y, f, half_width=half_width, tolerance=settings.ground_tolerance)
+        U = transfer[:, None] * H                      # (n_nodes + 1, n_y) [m^2/N]
+        t_ground += time.perf_counter() - t0
+        g_qs[i] = np.abs(U[-1]) ** 2 / c ** 2
+        if beta_star.size == 0:
+            continue
+        t0 = time.perf_counter()
+        Q = model._reduced_forces(big_omega, c, table_frequency, table)      # (n_nodes, M)
+        t_force += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        psd = roughness.two_sided_psd(big_omega / (TWO_PI * c))
+        w = weight * psd / (TWO_PI * c ** 2)                                  # dn = d beta*/2pi
+        amp = np.abs(U[:-1]) ** 2 * w[:, None]                                # (n_nodes, n_y)
+        D[i] = np.einsum("ny,nl,nm->ylm", amp, Q, np.conj(Q))
+        t_sum += time.perf_counter() - t0
+    timing.update(ground=t_ground, forces=t_force, quadrature=t_sum)
+
+    # 4. fine frequency grid with the exact array factor
+    t0 = time.perf_counter()
+    span = float(positions.max() - positions.min())
+    fine = coarse
+    if span > 0:
+        step = c / (PHASE_POINTS * span)
+        fine = np.union1d(coarse, np.arange(coarse[0], coarse[-1], step))
+    x, xf = np.log(coarse), np.log(fine)
+    tiny = 1e-300
+    diag = np.real(np.einsum("fyll->fyl", D)).clip(min=0.0)                  # (n_c, n_y, M)
+    norm = np.sqrt(np.maximum(diag[..., :, None] * diag[..., None, :], tiny))
+    coherence = np.where(norm > tiny, D / norm, 0.0)
+    log_diag = np.log(np.maximum(diag, tiny))
+    dynamic = np.empty((y.size, fine.size))
+    quasi = np.empty((y.size, fine.size))
+    phase_qs = np.abs(np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c) @ loads) ** 2
+    for iy in range(y.size):
+        quasi[iy] = np.exp(np.interp(xf, x, np.log(np.maximum(g_qs[:, iy], tiny)))) * phase_qs
+        amplitude = np.empty((fine.size, n_axles))
+        for l in range(n_axles):
+            amplitude[:, l] = np.sqrt(np.exp(np.interp(xf, x, log_diag[:, iy, l])))
+        amplitude[amplitude < np.sqrt(tiny) * 10] = 0.0
+        rho = np.empty((fine.size, n_axles, n_axles), dtype=complex)
+        for l in range(n_axles):
+            for m in range(n_axles):
+                rho[:, l, m] = (np.interp(xf, x, coherence[:, iy, l, m].real)
+                                + 1j * np.interp(xf, x, coherence[:, iy, l, m].imag))
+        s = amplitude * np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)
+        dynamic[iy] = np.real(np.einsum("fl,flm,fm->f", s, rho, np.conj(s)))
+    timing["array_factor"] = time.perf_counter() - t0
+    return fine, dynamic.clip(min=0.0), quasi, timing
+
+
+def _check_bands(bands) -> ThirdOctaveBands:
+    if bands is None:
+        bands = ThirdOctaveBands(*FREQUENCY_RANGE)
+    try:
+        bands = _bands(bands)
+    except ValueError as error:
+        raise ValueError(f"bands: {error}") from None
+    lo, hi = ThirdOctaveBands(*FREQUENCY_RANGE).indices[[0, -1]]
+    if bands.indices[0] < lo or bands.indices[-1] > hi:
+        raise ValueError(f"bands must lie within the computed range {FREQUENCY_RANGE[0]:g}-{FREQUENCY_RANGE[1]:g} Hz "
+                         f"(band centres), got {bands.first:g}-{bands.last:g} Hz")
+    return bands
+
+
+def _positive_integer(name, value) -> int:
+    if isinstance(value, bool) or int(value) != value or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
+def predict(model, speed, distances, roughness, *, bands=None, passby_time=None,
+            reference_velocity: float = REFERENCE_VELOCITY, frequencies_per_band: int = FREQUENCIES_PER_BAND,
+            quadrature_points: int = QUADRATURE_POINTS, force_points_per_decade: int = FORCE_POINTS_PER_DECADE,
+            ground_tolerance: float = GROUND_TOLERANCE, return_timing: bool = False):
+    """Vertical ground vibration at fixed points beside the track for one passby (paper Eq. 24-35).
+
+    model: :class:`railvib.TrainModel` on a :class:`railvib.LayeredGround`. speed c [m/s] > 0.
+    distances: offsets y [m] > 0 of the receivers from the track centreline (number or 1D).
+    roughness: :class:`railvib.RoughnessSpectrum` (the combined wheel and rail profile).
+    bands: ThirdOctaveBands or consecutive centres within 1-250 Hz (1-250 Hz by default).
+    passby_time T [s] > 0: train length / speed by default. reference_velocity v0 [m/s].
+    frequencies_per_band, quadrature_points, force_points_per_decade, ground_tolerance: the
+    discretisation (module docstring). Returns a :class:`Prediction` (and a dict of timings
+    [s] with ``return_timing=True``).
+    """
+    from .coupling import TrainModel
+    if not isinstance(model, TrainModel):
+        raise ValueError(f"model must be a railvib.TrainModel, got {type(model).__name__}")
+    c = finite_number("speed [m/s]", speed, minimum=0.0, minimum_inclusive=False)
+    y = finite_array("distances [m]", distances, minimum=0.0, minimum_inclusive=False)
+    if y.ndim > 1 or y.size == 0:
+        raise ValueError("distances [m] must be a number or a non-empty 1D array")
+    y = np.atleast_1d(y)
+    if not isinstance(roughness, RoughnessSpectrum):
+        raise ValueError(f"roughness must be a railvib.RoughnessSpectrum, got {type(roughness).__name__}")
+    bands = _check_bands(bands)
+    ground = model.track_ground.ground
+    if not isinstance(ground, LayeredGround):
+        raise ValueError("model.track_ground.ground must be a railvib.LayeredGround: a Winkler bed has no "
+                         "response at distances > 0 from the track")
+    if passby_time is None:
+        if model.train.length <= 0:
+            raise ValueError("passby_time [s] must be given: the train has no length (e.g. the point single-axle "
+                             "vehicle)")
+        time = model.train.passby_time(c)
+    else:
+        time = finite_number("passby_time [s]", passby_time, minimum=0.0, minimum_inclusive=False)
+    v0 = finite_number("reference_velocity [m/s]", reference_velocity, minimum=0.0, minimum_inclusive=False)
+    settings = _Settings(_positive_integer("frequencies_per_band", frequencies_per_band),
+                         _positive_integer("quadrature_points", quadrature_points),
+                         _positive_integer("force_points_per_decade", force_points_per_decade),
+                         finite_number("ground_tolerance", ground_tolerance, minimum=0.0, maximum=0.1,
+                                       minimum_inclusive=False))
+    frequency, dynamic, quasi, timing = _spectra(model, c, y, roughness, bands, settings,
+                                                 _slowest_wave_speed(ground))
+    total = dynamic + quasi
+    energies = [_band_energy(frequency, part, bands) for part in (total, quasi, dynamic)]
+    levels = [decibels(e / time, v0) for e in energies]
+    exposures = [decibels(e / REFERENCE_TIME, v0) for e in energies]
+    result = Prediction(band_centres=bands.centres, band_nominal=bands.nominal,
+                        level_total=levels[0], level_quasistatic=levels[1], level_dynamic=levels[2],
+                        exposure_total=exposures[0], exposure_quasistatic=exposures[1],
+                        exposure_dynamic=exposures[2], passby_time=time, reference_velocity=v0,
+                        frequency=frequency, displacement_total=total, displacement_quasistatic=quasi,
+                        displacement_dynamic=dynamic, speed=c, distances=y, roughness=roughness,
+                        train=model.train, track=model.track_ground.track, ground=ground,
+                        settings=dict(settings.__dict__))
+    return (result, timing) if return_timing else result
