@@ -1,0 +1,171 @@
+"""Fixed-point ground spectra (paper Eq. 24-35): the transform, the PSD factors, convergence
+of the automatic discretisation, the band levels and the input checks."""
+
+import numpy as np
+import pytest
+
+import railvib as rv
+from railvib import spectra as sp
+
+WINKLER = rv.WinklerFoundation(stiffness=1.0e8, damping=2.0e5)
+SLOW = 77.0   # stands in for the slowest ground wave speed on the Winkler bed [m/s]
+
+
+def winkler_model(count=1):
+    return rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")] * count),
+                         rv.TrackGround(rv.presets.track("sheng2004_lighter"), WINKLER))
+
+
+def test_fixed_point_transform_eq24_against_the_moving_frame_line():
+    # S(f; Omega) = (1/c) U(beta*, 0, 2 pi f) sum_l P_l exp(-i beta* a_l) against the time
+    # transform of Eq. 23 at x = 0 computed from the moving-frame ground line w_G(xi) (one FFT
+    # of the engine): W(f) = (1/c) sum_l P_l exp(-i beta* a_l) int w_G(xi) exp(-i beta* xi) dxi.
+    m = winkler_model()
+    tg, c, f0 = m.track_ground, 30.0, 20.0
+    P = m.wheel_rail_response([f0], c, 1.0).force[0]
+    line = tg.ground_receptance_line(f0, c, half_length=400.0, y=0.0, spacing=0.05)
+    for f in [15.0, 20.0, 31.5]:
+        beta_star = (2 * np.pi * (f0 - f)) / c
+        array = np.sum(P * np.exp(-1j * beta_star * m.axle_positions))
+        direct = np.sum(line.values * np.exp(-1j * beta_star * line.x)) * (line.x[1] - line.x[0]) / c * array
+        _, transfer = tg.rail_stiffness(np.array([beta_star]), f)
+        H = rv.strip_load_response(WINKLER, np.array([beta_star]), 0.0, f)
+        spectral = transfer[0] * H[0] / c * array
+        # 1e-5: the line carries the engine's 1e-6 tolerance; the sum over the line is exact
+        # for its band-limited samples (observed 3e-6 at most).
+        assert abs(direct / spectral - 1) < 1e-5
+
+
+def test_a_single_harmonic_reproduces_the_deterministic_response():
+    # A harmonic A cos(beta0 x + phi), mean square A^2/2, spread over a narrow band (+-1 %) of
+    # one-sided G_n with that mean square: Eq. 33 must give the phase-averaged |W(f)|^2 =
+    # (A^2/4)(|S(f; Omega0)|^2 + |S(f; -Omega0)|^2), each S a deterministic response (Eq. 22 and
+    # Eq. 24 at one Omega). A factor 2 in G_n vs P_z or a missing 1/2pi would be off by >= 2.
+    m = winkler_model()
+    tg, c = m.track_ground, 30.0
+    n0, A, eps = 20.0 / 30.0, 1e-4, 0.01
+    G = (A ** 2 / 2) / (2 * eps * n0)
+    rough = rv.roughness.from_psd([n0 * (1 - eps), n0 * (1 + eps)], [G, G])
+    f = np.array([15.0, 20.0, 25.0])
+
+    def phase_averaged(n):
+        out = 0.0
+        for sign in (1, -1):
+            omega = sign * 2 * np.pi * c * n
+            P = m.wheel_rail_response([omega / (2 * np.pi)], c, 1.0).force[0]
+            beta_star = (omega - 2 * np.pi * f) / c
+            _, T = tg.rail_stiffness(beta_star, f)
+            H = np.array([rv.strip_load_response(WINKLER, b, 0.0, fi) for b, fi in zip(beta_star, f)])
+            S = T * H / c * (np.exp(-1j * beta_star[:, None] * m.axle_positions[None]) @ P)
+            out = out + np.abs(S) ** 2
+        return A ** 2 / 4 * out
+
+    ns = n0 * (1 + eps * np.linspace(-1, 1, 21))
+    reference = np.trapezoid([phase_averaged(n) for n in ns], ns, axis=0) / (ns[-1] - ns[0])
+    settings = sp._Settings(frequencies_per_band=4, quadrature_points=800, force_points_per_decade=80,
+                            ground_tolerance=1e-4)
+    freq, dynamic, quasi, _ = sp._spectra(m, c, np.array([0.0]), rough, rv.ThirdOctaveBands(12.5, 31.5),
+                                          settings, SLOW)
+    # 4 %: the box edges fall inside quadrature cells (about 1 cell in 60 across the band);
+    # observed <= 1.6 %.
+    np.testing.assert_allclose(np.interp(f, freq, dynamic[0]), reference, rtol=0.04)
+
+
+def _levels(m, c, rough, bands, settings):
+    freq, dynamic, quasi, _ = sp._spectra(m, c, np.array([0.0]), rough, bands, settings, SLOW)
+    energy = sp._band_energy(freq, dynamic + quasi, bands)
+    return 10 * np.log10(energy[0])
+
+
+def test_discretisation_converges_under_refinement():
+    # Each of the three discretisation parameters doubled from a coarse start: the change in
+    # the band levels must shrink, and the defaults must sit within 0.1 dB of the doubled run.
+    m = winkler_model()
+    rough = rv.roughness.preset("combined_default")
+    bands = rv.ThirdOctaveBands(2.0, 63.0)
+    c = 40.0
+    base = dict(frequencies_per_band=sp.FREQUENCIES_PER_BAND, quadrature_points=sp.QUADRATURE_POINTS,
+                force_points_per_decade=sp.FORCE_POINTS_PER_DECADE, ground_tolerance=1e-4)
+    reference = _levels(m, c, rough, bands, sp._Settings(**base))
+    for key in ("frequencies_per_band", "quadrature_points", "force_points_per_decade"):
+        changes = []
+        for factor in (0.25, 0.5, 2.0):
+            options = dict(base)
+            options[key] = max(1, int(base[key] * factor))
+            changes.append(np.abs(_levels(m, c, rough, bands, sp._Settings(**options)) - reference).max())
+        coarse, half, double = changes
+        print(key, changes)
+        assert double < 0.1, (key, changes)          # the defaults are converged to 0.1 dB
+        assert half <= max(coarse, 0.02), (key, changes)
+
+
+def _layered_model_with_winkler_rail(track="sheng2004_lighter"):
+    # The layered ground for the fixed-point spectra, but the rail receptances (the only
+    # moving-load call) taken from a Winkler bed: fast, and enough to test the plumbing of
+    # predict (levels, passby time, shapes). The physics tests are above.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track(track), rv.presets.ground("sheng2004")))
+    stand_in = winkler_model()
+    m._unique_rail_receptances = stand_in._unique_rail_receptances
+    return m
+
+
+def test_prediction_levels_and_their_conventions():
+    m = _layered_model_with_winkler_rail()
+    rough = rv.roughness.preset("combined_default")
+    p = m.predict(speed=30.0, distances=[5.0, 20.0], roughness=rough, bands=rv.ThirdOctaveBands(4.0, 16.0),
+                  frequencies_per_band=2, quadrature_points=24, force_points_per_decade=10)
+    assert p.level_total.shape == (2, 7) and p.band_centres.shape == (7,)
+    assert p.passby_time == pytest.approx(m.train.length / 30.0)
+    assert p.reference_velocity == 1e-9
+    # energies add: total = quasi-static (+) dynamic, each below the total
+    np.testing.assert_allclose(10 ** (p.level_total / 10),
+                               10 ** (p.level_quasistatic / 10) + 10 ** (p.level_dynamic / 10), rtol=1e-9)
+    # exposure = level + 10 lg(T / 1 s)
+    np.testing.assert_allclose(p.exposure_total, p.level_total + 10 * np.log10(p.passby_time), atol=1e-9)
+    # the receiver farther away gets less (this ground attenuates between 5 and 20 m)
+    assert np.all(p.level_total[1] < p.level_total[0])
+    # velocity spectra (Eq. 34) and re-banding within the computed range
+    np.testing.assert_allclose(p.velocity_total, (2 * np.pi * p.frequency) ** 2 * p.displacement_total)
+    np.testing.assert_allclose(p.levels(rv.ThirdOctaveBands(5.0, 10.0)), p.level_total[:, 1:5], atol=1e-9)
+    with pytest.raises(ValueError, match="bands"):
+        p.levels(rv.ThirdOctaveBands(20.0, 31.5))
+    # a passby time doubles -> levels 3.01 dB lower
+    q = m.predict(speed=30.0, distances=[5.0, 20.0], roughness=rough, bands=rv.ThirdOctaveBands(4.0, 16.0),
+                  frequencies_per_band=2, quadrature_points=24, force_points_per_decade=10,
+                  passby_time=2 * p.passby_time)
+    np.testing.assert_allclose(q.level_total, p.level_total - 10 * np.log10(2), atol=1e-9)
+
+
+@pytest.mark.parametrize("kwargs,needle", [
+    (dict(speed=0.0), "speed"),
+    (dict(speed=-5.0), "speed"),
+    (dict(speed=np.nan), "speed"),
+    (dict(distances=[5.0, 0.0]), "distances"),
+    (dict(distances=[-5.0]), "distances"),
+    (dict(distances=[np.inf]), "distances"),
+    (dict(distances=[]), "distances"),
+    (dict(bands=rv.ThirdOctaveBands(0.5, 10.0)), "bands"),
+    (dict(bands=rv.ThirdOctaveBands(100.0, 400.0)), "bands"),
+    (dict(bands=[3.0, 7.0]), "bands"),
+    (dict(roughness="combined_default"), "roughness"),
+    (dict(passby_time=0.0), "passby_time"),
+    (dict(reference_velocity=0.0), "reference_velocity"),
+    (dict(quadrature_points=0), "quadrature_points"),
+])
+def test_bad_input(kwargs, needle):
+    m = _layered_model_with_winkler_rail()
+    args = dict(speed=30.0, distances=[5.0], roughness=rv.roughness.preset("combined_default"))
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=needle):
+        m.predict(**args)
+
+
+def test_winkler_ground_and_pointlike_train_are_refused():
+    rough = rv.roughness.preset("combined_default")
+    with pytest.raises(ValueError, match="LayeredGround"):
+        winkler_model().predict(speed=30.0, distances=[5.0], roughness=rough)
+    single = rv.TrainModel(rv.Train([rv.presets.vehicle("sheng2004_single_axle")]),
+                           rv.TrackGround(rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004")))
+    with pytest.raises(ValueError, match="passby_time"):
+        single.predict(speed=30.0, distances=[5.0], roughness=rough)
