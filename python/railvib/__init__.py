@@ -10,6 +10,7 @@ from . import presets, roughness, spectra
 from .coupling import TrainModel, WheelRailResponse
 from .dispersion import DispersionCurves, dispersion_curves
 from .hertz_contact import HertzContact
+from .paper import reproduce_paper
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
 from .roughness import RoughnessSpectrum
 from .spectra import Prediction, predict
@@ -62,6 +63,7 @@ __all__ = [
     "predict",
     "presets",
     "rayleigh_wave_speed",
+    "reproduce_paper",
     "roughness",
     "spectra",
     "strip_load_response",
