@@ -1,8 +1,9 @@
 """End-to-end tests of the ``railvib`` command line, run as a subprocess.
 
-Until ``railvib.TrainModel`` lands, ``railvib run`` is driven through
-``tests/fake_train_model.py``, which installs a stand-in model with the same interface and
-then runs the real command line; once TrainModel exists the real ``railvib`` runs.
+The default case runs once (a module fixture, tens of seconds); the round trip and the
+overrides use a quick scenario: bands 1-8 Hz, one receiver and a heavily damped two-layer
+ground (loss factor 0.4), whose moving-load table of k_G is about eight times coarser
+(railvib.strip_load.ground_under_track). It exercises the same code at a fraction of the cost.
 """
 
 from __future__ import annotations
@@ -21,8 +22,26 @@ import railvib as rv
 from railvib import cli
 
 HERE = Path(__file__).parent
-RAILVIB = ([sys.executable, "-m", "railvib"] if hasattr(rv, "TrainModel")
-           else [sys.executable, str(HERE / "fake_train_model.py")])
+RAILVIB = [sys.executable, "-m", "railvib"]
+QUICK = """title = "quick"
+speeds = [25.0]
+[ground]
+[[ground.layers]]
+thickness = 2.0
+young_modulus = 30e6
+poisson_ratio = 0.47
+density = 1550
+loss_factor = 0.4
+[ground.halfspace]
+young_modulus = 360e6
+poisson_ratio = 0.49
+density = 2000
+loss_factor = 0.4
+[receivers]
+distances = [10.0]
+[outputs]
+bands = [1.0, 8.0]
+"""
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -76,8 +95,11 @@ def test_the_levels_plot_opens_and_has_one_line_per_curve(default_run):
     assert len(np.unique(pixels.reshape(-1, 4)[:, :3].round(2), axis=0)) > 20
 
 
-def test_resolved_scenario_rerun_gives_identical_results(default_run, tmp_path):
-    _, out = default_run
+def test_resolved_scenario_rerun_gives_identical_results(tmp_path):
+    (tmp_path / "quick.toml").write_text(QUICK)
+    first_run = railvib("run", "quick.toml", "--out", "out", cwd=tmp_path)
+    assert first_run.returncode == 0, first_run.stderr
+    out = tmp_path / "out"
     again = railvib("run", out / "scenario.toml", "--out", tmp_path / "again", cwd=tmp_path)
     assert again.returncode == 0, again.stderr
     assert (tmp_path / "again" / "levels.csv").read_text() == (out / "levels.csv").read_text()
@@ -91,7 +113,9 @@ def test_resolved_scenario_rerun_gives_identical_results(default_run, tmp_path):
 
 
 def test_command_line_overrides_reach_the_results(tmp_path):
-    result = railvib("run", "--speeds", 25, 60, "--distances", 8, "--v0", 5e-8, "--out", "o", cwd=tmp_path)
+    (tmp_path / "quick.toml").write_text(QUICK)
+    result = railvib("run", "quick.toml", "--speeds", 25, 60, "--distances", 8, "--v0", 5e-8, "--out", "o",
+                     cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     document = json.loads((tmp_path / "o" / "levels.json").read_text())
     assert [s["speed"] for s in document["speeds"]] == [25.0, 60.0]
@@ -217,27 +241,6 @@ def test_ground_describes_the_preset(tmp_path):
 # -- in-process: the parts a subprocess cannot steer -----------------------------------------
 
 
-def test_run_without_a_prediction_exits_1_with_a_clear_message(monkeypatch, capsys, tmp_path):
-    # The fallback until TrainModel lands (to be removed at the merge).
-    monkeypatch.delattr(rv, "TrainModel", raising=False)
-    assert cli.main(["run", "--out", str(tmp_path / "o")]) == 1
-    assert "not available in this build" in capsys.readouterr().err
-    assert not (tmp_path / "o").exists()
-
-
-def test_paper_without_the_module_exits_1(monkeypatch, capsys, tmp_path):
-    import builtins
-    real_import = builtins.__import__
-
-    def no_paper(name, globals=None, locals=None, fromlist=(), level=0):
-        if name == "paper" and level == 1:
-            raise ImportError("no railvib.paper")
-        return real_import(name, globals, locals, fromlist, level)
-    monkeypatch.setattr(builtins, "__import__", no_paper)
-    assert cli.main(["paper", "--out", str(tmp_path)]) == 1
-    assert "not available in this build" in capsys.readouterr().err
-
-
 def test_unexpected_errors_exit_1_without_traceback(monkeypatch, capsys):
     def broken(args):
         raise RuntimeError("boom")
@@ -245,18 +248,3 @@ def test_unexpected_errors_exit_1_without_traceback(monkeypatch, capsys):
     assert cli.main(["presets"]) == 1
     err = capsys.readouterr().err
     assert "RuntimeError: boom" in err and "Traceback" not in err
-
-
-def test_predict_that_ignores_v0_and_T_is_re_referenced():
-    # A predict without bands/reference_velocity/passby_time keywords: levels are shifted by
-    # 20 lg(v0_old / v0) + 10 lg(T_old / T) and the bands cut to the scenario's.
-    class Model:
-        def predict(self, speed, distances, roughness):
-            centres = 10.0 ** (np.arange(0, 25) / 10)
-            ones = np.zeros((len(distances), centres.size))
-            return type("P", (), dict(band_centres=centres, level_total=ones, level_quasistatic=ones - 1,
-                                      level_dynamic=ones - 2, passby_time=2.0, reference_velocity=1e-9))()
-    p = cli._predict(Model(), 25.0, [5.0], None, (1.0, 80.0), 1e-8, 0.5)
-    assert p.band_centres.size == 20 and p.reference_velocity == 1e-8 and p.passby_time == 0.5
-    # -20 dB for a 10x larger v0, +6.02 dB for a 4x shorter T.
-    np.testing.assert_allclose(p.level_total, -20 + 10 * np.log10(4.0), rtol=0, atol=1e-12)

@@ -18,9 +18,7 @@ accepted; no traceback); 1 anything else (``--traceback`` shows where).
 from __future__ import annotations
 
 import argparse
-import inspect
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -31,10 +29,6 @@ from .scenario import (Scenario, ScenarioError, default_scenario, ground_values,
                        vehicle_values)
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
-
-
-class _Unavailable(RuntimeError):
-    """A part of railvib this build does not have (exit 1)."""
 
 
 # -- railvib ground -------------------------------------------------------------------------
@@ -199,38 +193,11 @@ def _load(path) -> Scenario:
     return default_scenario() if path is None else read_scenario(path)
 
 
-@dataclass(frozen=True)
-class _Adjusted:
-    """A prediction re-referenced to the scenario's v0 and T, for a ``predict`` that does not
-    take them: levels scale as 20 lg(v0_old / v0) and 10 lg(T_old / T) (a level is
-    10 lg(E / (T v0^2)) of the passby energy E). Only the levels are carried."""
-
-    band_centres: np.ndarray
-    level_total: np.ndarray
-    level_quasistatic: np.ndarray
-    level_dynamic: np.ndarray
-    passby_time: float
-    reference_velocity: float
-
-
 def _predict(model, speed: float, distances, roughness, bands, reference_velocity: float, passby_time: float):
-    """``model.predict`` with the scenario's bands, v0 and T, passing those it accepts."""
+    """``model.predict`` with the scenario's bands, v0 and T."""
     from .third_octave_bands import ThirdOctaveBands
-    parameters = inspect.signature(model.predict).parameters
-    takes_any = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values())
-    wanted = {"bands": ThirdOctaveBands(*bands), "reference_velocity": reference_velocity,
-              "passby_time": passby_time}
-    extra = {k: v for k, v in wanted.items() if takes_any or k in parameters}
-    prediction = model.predict(speed=speed, distances=list(distances), roughness=roughness, **extra)
-    if len(extra) == len(wanted):
-        return prediction
-    centres = np.asarray(prediction.band_centres, dtype=float)
-    keep = (centres > wanted["bands"].lower_edges[0]) & (centres < wanted["bands"].upper_edges[-1])
-    shift = (20.0 * np.log10(float(prediction.reference_velocity) / reference_velocity)
-             + 10.0 * np.log10(float(prediction.passby_time) / passby_time))
-    return _Adjusted(centres[keep], *(np.asarray(getattr(prediction, name))[:, keep] + shift
-                                      for name in ("level_total", "level_quasistatic", "level_dynamic")),
-                     passby_time, reference_velocity)
+    return model.predict(speed=speed, distances=list(distances), roughness=roughness, bands=ThirdOctaveBands(*bands),
+                         reference_velocity=reference_velocity, passby_time=passby_time)
 
 
 def _progress(items, label: str):
@@ -268,9 +235,6 @@ def _run_command(args) -> int:
     scenario = _load(args.scenario).with_overrides(speeds=args.speeds, distances=args.distances,
                                                    reference_velocity=args.reference_velocity, folder=args.out)
     out = Path(scenario.outputs.folder)
-    if not hasattr(railvib, "TrainModel"):
-        raise _Unavailable("the train prediction (railvib.TrainModel) is not available in this build; "
-                           "`railvib dispersion`, `railvib presets` and `railvib show` work")
     out.mkdir(parents=True, exist_ok=True)
     (out / "scenario.toml").write_text(scenario.to_toml(), encoding="utf-8")
     model = railvib.TrainModel(scenario.build_train(), scenario.build_track_ground())
@@ -358,10 +322,7 @@ def _dispersion_command(args) -> int:
 
 
 def _paper_command(args) -> int:
-    try:
-        from .paper import reproduce_paper
-    except ImportError:
-        raise _Unavailable("the paper's figures (railvib.paper) are not available in this build") from None
+    from .paper import reproduce_paper
     written = reproduce_paper(args.out, quick=args.quick)
     if written:
         print("written: " + ", ".join(str(p) for p in written))
@@ -431,9 +392,6 @@ def main(argv=None) -> int:
         if count > 1:
             print(f"railvib: {count} problems; nothing was computed", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except _Unavailable as problem:
-        print(f"railvib: error: {problem}", file=sys.stderr)
-        return EXIT_FAILURE
     except KeyboardInterrupt:
         print("railvib: interrupted", file=sys.stderr)
         return 130

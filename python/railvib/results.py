@@ -32,7 +32,7 @@ __all__ = ["LEVEL_NAMES", "SPECTRUM_NAMES", "to_dataframe", "to_netcdf", "to_xar
 #: The level attributes, in the order they are written.
 LEVEL_NAMES = ("level_total", "level_quasistatic", "level_dynamic")
 #: The spectrum attributes written when a prediction has them (with ``frequency``).
-SPECTRUM_NAMES = ("spectrum_total", "spectrum_quasistatic", "spectrum_dynamic")
+SPECTRUM_NAMES = ("velocity_total", "velocity_quasistatic", "velocity_dynamic")
 
 
 def _as_list(predictions) -> list:
