@@ -34,6 +34,8 @@ lie on the real wavenumber axis and the integral exists only as a limit.
 
 from __future__ import annotations
 
+import functools
+
 import warnings
 from typing import Optional, Tuple, Union
 
@@ -184,6 +186,16 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
     # cannot make the table explode; the error is then larger, and interpolation_error says so.
     wavenumber_ratio = 1.0 + min(max(loss / 4.0, 0.005), 0.05)
     omega_ratio = 1.0 + min(max(loss / 12.0, 0.002), 0.02)
+    return _shared_table(ground, exact.half_width, tolerance, wavenumber_ratio, omega_ratio)
+
+
+@functools.lru_cache(maxsize=8)
+def _shared_table(ground, half_width, tolerance, wavenumber_ratio, omega_ratio):
+    """One table per (ground, half-width, grid): k_G depends on nothing else (not on the track,
+    the speed or the load frequency), so every TrackGround on the same ground and contact width
+    shares the rows already built. The table is thread-safe; a LayeredGround is frozen and
+    hashable by value."""
+    exact = _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=half_width, tolerance=tolerance)
     return _core.TabulatedGroundUnderTrack(exact=exact, wavenumber_ratio=wavenumber_ratio, omega_ratio=omega_ratio,
                                            **TABLE_RANGE)
 
