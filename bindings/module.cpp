@@ -4,8 +4,10 @@
 namespace py = pybind11;
 
 void register_ground(py::module_& m);
+void register_thin_layer(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "railvib's compiled engine (private: use the railvib package)";
   register_ground(m);
+  register_thin_layer(m);
 }

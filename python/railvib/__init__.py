@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from . import presets
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
+from .thin_layer import ThinLayerModel, thin_layer_compliance
 
 __version__ = "0.1.0"
 
@@ -16,6 +17,8 @@ __all__ = [
     "Layer",
     "LayeredGround",
     "SingularPointWarning",
+    "ThinLayerModel",
     "presets",
     "rayleigh_wave_speed",
+    "thin_layer_compliance",
 ]
