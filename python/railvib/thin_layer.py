@@ -93,8 +93,8 @@ class ThinLayerModel:
         Linear (2-node) or quadratic (3-node, default) sublayers.
     max_wavenumber : float
         The largest wavenumber [rad/m] the sublayers must resolve; whatever is given,
-        1.15 times the largest shear wavenumber of the ground is resolved (every
-        Rayleigh-type pole lies below it). Default 0.
+        1.1 times the largest Rayleigh wavenumber of the ground's materials is resolved
+        (no surface wave of the ground is slower). Default 0.
     pml_depth, pml_stretch, pml_reach, pml_density, halfspace_buffer, evanescent_reach, max_sublayers
         The half-space representation and the mesher (see
         ``cpp/include/railvib/ground/thin_layer_method.hpp``): PML depth in P wavelengths
@@ -194,19 +194,34 @@ class ThinLayerModel:
         near 0 for modes of the ground (0 everywhere over a rigid base)."""
         return np.asarray(self._model.pml_fraction)
 
-    def propagating(self, max_attenuation: float = 0.25, max_pml_fraction: float = 0.25) -> np.ndarray:
-        """Indices of the propagating modes of the ground, slowest first.
+    @property
+    def surface_share(self) -> np.ndarray:
+        """|phi(surface)|^2 / max_z |phi(z)|^2 of each mode shape: of order 1 for surface
+        waves, small for modes that live at depth."""
+        return np.asarray(self._model.surface_share)
 
-        A mode is taken as propagating when Re k_j > 0, |Im k_j| <= max_attenuation Re k_j
-        (at 0.25 the amplitude falls by at most e^{-pi/2} per wavelength; damped surface
-        waves with loss factor eta have about eta / 2) and at most ``max_pml_fraction`` of
-        it lies in the PML (which rejects the PML's modes and the discretised continuum of
-        the half-space).
+    def propagating(self, max_attenuation: float = 0.25, max_pml_fraction: float = 0.5) -> np.ndarray:
+        """Indices of the propagating surface-wave modes of the ground, slowest first.
+
+        A mode is kept when Re k_j > 0, |Im k_j| <= max_attenuation Re k_j (0.25: at most a
+        fall of e^{-pi/2} per wavelength; damped surface waves with loss factor eta have
+        about eta / 2, up to 0.2 near a cut-off for eta = 0.1), at most ``max_pml_fraction``
+        of its |displacement|^2 lies in the PML, and, over a half-space, its phase velocity
+        is below the half-space's shear-wave speed. The last two reject what the PML makes of
+        the half-space's continuum (the branch cuts at its k_S and k_P become strings of
+        modes) and leave out the leaky modes (faster than the half-space's shear waves; they
+        are in :attr:`wavenumbers`). With damping, continuum modes close to k_S can still
+        pass; for a clean dispersion analysis use the undamped ground
+        (:meth:`railvib.LayeredGround.undamped`), whose surface waves have real k_j.
         """
         ratio = finite_number("max_attenuation", max_attenuation, minimum=0.0)
         share = finite_number("max_pml_fraction", max_pml_fraction, minimum=0.0, maximum=1.0)
         k = self.wavenumbers
         keep = (k.real > 0) & (np.abs(k.imag) <= ratio * k.real) & (self.pml_fraction <= share)
+        if self._ground.halfspace is not None:
+            c_shear = self._ground.halfspace.s_wave_speed
+            with np.errstate(divide="ignore"):
+                keep &= 2.0 * math.pi * abs(self._frequency) / np.where(k.real > 0, k.real, np.inf) < c_shear
         index = np.flatnonzero(keep)
         return index[np.argsort(-k.real[index], kind="stable")]
 

@@ -73,7 +73,7 @@
 ///     (below) in the stretched coordinate, so the PML converges with the sublayer size
 ///     like the rest (a PML whose sublayers are fixed fractions of the wavelength left an
 ///     h-independent floor of ~1e-2 with linear elements, and the observed rate fell to
-///     ~1): a wave of vertical wavenumber |alpha| <= kappa_r (kappa_r at the top of the
+///     1-1.5): a wave of vertical wavenumber |alpha| <= kappa_r (kappa_r at the top of the
 ///     PML) has |alpha| |1 - i s| in stretched coordinates and has decayed, at real depth d
 ///     into the PML, by at least exp(-|alpha| d / max(1, 1/s)); below d only
 ///     |alpha| < max(1, 1/s) `pml_reach` / d (reach 2) needs resolving, with
@@ -81,8 +81,8 @@
 ///     start at the size of the last buffer sublayer and grow linearly with d, 20 to 25 of
 ///     them at the recommended size, whatever the frequency.
 /// s = 1 (`pml_stretch`) minimises the count, sqrt(1 + s^2) max(1, 1/s). Measured for the
-/// Table 2 ground and its half-space at n = 12: the PML's own error on G is below 1e-4
-/// over kappa in [0, 2 k_S], well under the discretisation error of the ordinary
+/// Table 2 ground and its half-space at n = 12: the PML's own error on G is about 1e-4 or
+/// less over kappa in [0, 2 k_S], well under the discretisation error of the ordinary
 /// sublayers (1e-3). Without damping (eta = 0) grazing waves (kappa -> k_P, k_S of the
 /// half-space) are not absorbed and G is wrong in narrow bands around those wavenumbers.
 ///
@@ -96,16 +96,27 @@
 /// I(kappa, z) = int_0^z sqrt(kappa^2 - k_S(z')^2)_+ dz'; kappa_need(z) solves
 /// I = `evanescent_reach` (4: e^-4 in amplitude, e^-8 in its effect back at the surface).
 /// So kappa_max is resolved only near the surface and the mesh grows geometrically below.
-/// kappa_max = max(max_wavenumber, 1.15 max k_S): every Rayleigh-type pole lies below
-/// 1.15 max k_S (c_R > 0.87 c_S), and the poles are where G is most sensitive. A
-/// stratum of constant kappa_r gets ceil(H n kappa_r / 2 pi) equal sublayers; a graded
-/// one, sublayers holding equal shares of int n kappa_r / (2 pi) dz.
+/// kappa_max = max(max_wavenumber, 1.1 max k_R), k_R = |omega| / c_R the Rayleigh
+/// wavenumber of each material: the surface waves of a layered ground are not slower
+/// than the slowest of those (the fundamental mode tends to the top layer's c_R, interface
+/// waves travel between c_R and c_S of the softer side), and the poles are where G is
+/// most sensitive. A stratum of constant kappa_r gets ceil(H n kappa_r / 2 pi) equal
+/// sublayers; a graded one, sublayers holding equal shares of int n kappa_r / (2 pi) dz.
 /// Recommended: quadratic elements and n = 12 (24 nodal intervals per wavelength).
 /// Measured against the exact stiffness-matrix method (LayeredGround) for the Table 2
 /// ground, a layer on a rigid base and a homogeneous half-space, 2 to 80 Hz: G within
 /// 0.5 % (typically 0.05 %, worst at kappa = kappa_max or at a Rayleigh-pole peak of a
-/// half-space). The error falls as h^4 (observed slopes 3.4 to 4.2) with quadratic and
-/// h^2 (1.8 to 2.0) with linear elements; linear ones need n ~ 80 for 1 %.
+/// half-space; a five-layer profile 0.2 %). The error falls as h^4 (observed log-log
+/// slopes 3.6 to 4.1) with quadratic and as h^2 (1.8 to 2.0) with linear elements;
+/// linear ones need n ~ 80 for 1 % at a pole.
+///
+/// ## Cost
+/// The eigen-solve (Eigen's ComplexEigenSolver on the balanced 2n x 2n matrix -P^{-1} Q)
+/// is O((2n)^3) and dominates: for the Table 2 ground at the recommended size, 78 nodes
+/// and ~0.1 s at 20 Hz, 118 nodes and ~0.4 s at 80 Hz (2-core machine); each G(kappa)
+/// afterwards costs 2n complex divisions, 1.5 to 3 microseconds, as much as one exact
+/// stiffness-matrix evaluation. The exact method remains the production route; this one
+/// is the independent check, and gives the modes.
 
 #include <algorithm>
 #include <cmath>
@@ -128,7 +139,7 @@ namespace railvib::ground {
 struct SublayerRule {
   int element_order = 2;                  ///< 1: linear sublayers (2 nodes), 2: quadratic (3 nodes)
   Real sublayers_per_wavelength = 12.0;   ///< n: a sublayer is at most lambda / n thick, > 0
-  Real max_wavenumber = 0.0;              ///< kappa_max [rad/m] to resolve (at least 1.15 max k_S is)
+  Real max_wavenumber = 0.0;              ///< kappa_max [rad/m] to resolve (at least 1.1 max k_R is)
   Real evanescent_reach = 4.0;            ///< decay exponent beyond which kappa_max is no longer resolved, > 0
   Real halfspace_buffer = 0.25;           ///< ordinary half-space sublayers above the PML [shear wavelengths], >= 0
   Real pml_depth = 2.0;                   ///< real depth of the PML [P wavelengths of the half-space], > 0
@@ -171,6 +182,9 @@ inline void validate(const SublayerRule& rule) {
     reject_rule("pml_depth", rule.pml_depth, "finite and > 0 P wavelengths");
   if (bad(rule.pml_stretch) || rule.pml_stretch <= 0.0)
     reject_rule("pml_stretch", rule.pml_stretch, "finite and > 0");
+  if (bad(rule.pml_reach) || rule.pml_reach <= 0.0) reject_rule("pml_reach", rule.pml_reach, "finite and > 0");
+  if (bad(rule.pml_density) || rule.pml_density <= 0.0)
+    reject_rule("pml_density", rule.pml_density, "finite and > 0");
   if (rule.max_sublayers < 1) reject_rule("max_sublayers", rule.max_sublayers, ">= 1");
 }
 
@@ -204,6 +218,20 @@ struct ReferenceElement {
 
 /// Undamped shear wavenumber |omega| / c_S.
 inline Real shear_wavenumber(const Material& m, Real omega) { return std::abs(omega) / m.shear_wave_speed(); }
+
+/// Undamped Rayleigh wavenumber |omega| / c_R: x = (c_R / c_S)^2 is the root in (0, 1) of
+/// (2 - x)^2 - 4 sqrt(1 - q x) sqrt(1 - x), q = (c_S / c_P)^2, found by bisection (the
+/// function is negative just above the trivial root x = 0 and equals 1 at x = 1).
+inline Real rayleigh_wavenumber(const Material& m, Real omega) {
+  const Real q = m.shear_to_p_modulus_ratio();
+  const auto f = [q](Real x) { return (2.0 - x) * (2.0 - x) - 4.0 * std::sqrt(1.0 - q * x) * std::sqrt(1.0 - x); };
+  Real lo = 1e-6, hi = 1.0;
+  for (int it = 0; it < 100; ++it) {
+    const Real mid = 0.5 * (lo + hi);
+    (f(mid) > 0.0 ? hi : lo) = mid;
+  }
+  return shear_wavenumber(m, omega) / std::sqrt(0.5 * (lo + hi));
+}
 
 /// The mesher of the file comment ("Sublayer size").
 class Mesher {
@@ -344,12 +372,12 @@ inline std::vector<Sublayer> discretise(const LayeredGround& ground, Real omega,
     throw std::invalid_argument(
         "omega must be nonzero for a ground over a half-space (the thin-layer half-space is a PML, which "
         "needs waves; a static half-space has no finite-depth model)");
-  // Resolve at least the Rayleigh-type poles: c_R > 0.87 c_S, so every surface-wave
-  // pole of the ground lies below 1.15 max k_S.
-  Real k_shear_max = 0.0;
-  for (const auto& layer : ground.layers()) k_shear_max = std::max(k_shear_max, detail::shear_wavenumber(layer.material, omega));
-  if (ground.halfspace()) k_shear_max = std::max(k_shear_max, detail::shear_wavenumber(*ground.halfspace(), omega));
-  const Real kappa_max = std::max(rule.max_wavenumber, 1.15 * k_shear_max);
+  // Resolve at least 10 % past the slowest Rayleigh wave of the ground's materials (see
+  // the file comment): the surface-wave poles are where G is most sensitive.
+  Real k_rayleigh_max = 0.0;
+  for (const auto& layer : ground.layers()) k_rayleigh_max = std::max(k_rayleigh_max, detail::rayleigh_wavenumber(layer.material, omega));
+  if (ground.halfspace()) k_rayleigh_max = std::max(k_rayleigh_max, detail::rayleigh_wavenumber(*ground.halfspace(), omega));
+  const Real kappa_max = std::max(rule.max_wavenumber, 1.1 * k_rayleigh_max);
   std::vector<Sublayer> out;
   detail::Mesher mesher(rule, omega, kappa_max);
   for (const auto& layer : ground.layers()) mesher.fill(layer.material, layer.thickness, out);
