@@ -68,6 +68,7 @@ void register_thin_layer(py::module_& m) {
            "assembled A kappa^2 + B kappa + G - omega^2 M, dofs (U_0..U_n-1, W_0..W_n-1)")
       .def_property_readonly("omega", &ThinLayerModel::omega)
       .def_property_readonly("nodes", &ThinLayerModel::nodes)
+      .def_property_readonly("modal_error", &ThinLayerModel::modal_error)
       .def_property_readonly("squared_wavenumbers", &ThinLayerModel::squared_wavenumbers)
       .def_property_readonly("modal_wavenumbers", &ThinLayerModel::modal_wavenumbers)
       .def_property_readonly("surface_residues", &ThinLayerModel::surface_residues)

@@ -165,6 +165,16 @@ def test_model_reuse_and_residues():
     assert model.nodes == 2 * model.sublayer_thicknesses.size  # quadratic, bottom node fixed
 
 
+def test_modal_error_is_reported():
+    # The modal G is checked against a direct solve of the model's own matrices. Normally
+    # round-off (~1e-10); a mesh graded over many decades (max_wavenumber 2e4 times the
+    # shear wavenumber) defeats the eigen-solver, and the user is warned.
+    model = rv.ThinLayerModel(table2(), 20.0)
+    assert model.modal_error < 1e-8
+    with pytest.warns(rv.ThinLayerAccuracyWarning, match="max_wavenumber"):
+        rv.ThinLayerModel(halfspace(), 20.0, 6, element_order=1, max_wavenumber=1e4)
+
+
 def test_negative_frequency_is_conjugate():
     ground = table2()
     kappa = np.array([0.0, 0.5, 1.2, 3.0])

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from . import presets
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
-from .thin_layer import ThinLayerModel, thin_layer_compliance
+from .thin_layer import ThinLayerAccuracyWarning, ThinLayerModel, thin_layer_compliance
 
 __version__ = "0.1.0"
 
@@ -17,6 +17,7 @@ __all__ = [
     "Layer",
     "LayeredGround",
     "SingularPointWarning",
+    "ThinLayerAccuracyWarning",
     "ThinLayerModel",
     "presets",
     "rayleigh_wave_speed",

@@ -23,6 +23,7 @@ faster; the thin-layer method is the independent check, and gives the modes.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -31,7 +32,14 @@ from ._validation import finite_array, finite_number
 from .conventions import angular_frequency
 from .layered_ground import LayeredGround
 
-__all__ = ["ThinLayerModel", "thin_layer_compliance"]
+__all__ = ["ThinLayerAccuracyWarning", "ThinLayerModel", "thin_layer_compliance"]
+
+#: Above this, the modal G of a model differs from a direct solve of its own matrices.
+MODAL_ERROR_LIMIT = 1e-6
+
+
+class ThinLayerAccuracyWarning(RuntimeWarning):
+    """The eigen-solution of a thin-layer model lost precision (see ThinLayerModel.modal_error)."""
 
 
 def _rule(sublayers_per_wavelength, element_order, max_wavenumber, pml_depth, pml_stretch, pml_reach, pml_density,
@@ -121,6 +129,10 @@ class ThinLayerModel:
                      pml_density, halfspace_buffer, evanescent_reach, max_sublayers)
         self._rule = rule
         self._model = _core.ThinLayerModel(self._ground._engine, float(angular_frequency(self._frequency)), **rule)
+        if not self._model.modal_error <= MODAL_ERROR_LIMIT:
+            warnings.warn(f"thin-layer modes at {self._frequency:g} Hz lost precision: the modal G differs from a "
+                          f"direct solve by {self._model.modal_error:.1e} (sublayers spanning too many decades; "
+                          f"lower max_wavenumber)", ThinLayerAccuracyWarning, stacklevel=2)
 
     # -- the model -------------------------------------------------------------------------
     @property
@@ -137,6 +149,13 @@ class ThinLayerModel:
     def rule(self) -> dict:
         """The sublayer rule used (a copy)."""
         return dict(self._rule)
+
+    @property
+    def modal_error(self) -> float:
+        """Largest relative difference between the modal G and a direct solve of the model's
+        own matrices (at kappa = 0 and at the shortest resolved wavelength): the round-off of
+        the eigen-solution, ~1e-10 normally; above 1e-6 a ThinLayerAccuracyWarning is issued."""
+        return float(self._model.modal_error)
 
     @property
     def nodes(self) -> int:

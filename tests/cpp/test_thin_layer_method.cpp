@@ -45,15 +45,23 @@ Real loglog_slope(const std::vector<Real>& x, const std::vector<Real>& y) {
 TEST(tlm_modal_sum_equals_direct_solve) {
   // The closed-form modal superposition must reproduce K(kappa)^{-1} of the same matrices:
   // this checks the linearisation, the left eigenvectors and the normalisation, not the
-  // discretisation. 1e-7: the eigen-solve of a non-symmetric 2n problem loses ~1e-9.
+  // discretisation. 1e-8: the refined eigen-solution keeps ~1e-10 (modal_error()).
   for (Real f : {5.0, 40.0}) {
     const ThinLayerModel model(table2(), 2 * pi * f);
-    for (Real k : {0.0, 0.05, 0.5, 1.05, 3.2, 8.0}) CHECK_NEAR(model.surface_compliance(k), direct_compliance(model, k), 1e-7);
+    for (Real k : {0.0, 0.05, 0.5, 1.05, 3.2, 8.0}) CHECK_NEAR(model.surface_compliance(k), direct_compliance(model, k), 1e-8);
+    CHECK(model.modal_error() < 1e-8);
   }
   SublayerRule linear;
   linear.element_order = 1;
   const ThinLayerModel model(rigid_base(), 2 * pi * 20.0, linear);
-  for (Real k : {0.0, 0.5, 0.93, 3.0}) CHECK_NEAR(model.surface_compliance(k), direct_compliance(model, k), 1e-7);
+  for (Real k : {0.0, 0.5, 0.93, 3.0}) CHECK_NEAR(model.surface_compliance(k), direct_compliance(model, k), 1e-8);
+  // A mesh graded over four decades still gives the small-kappa G (the eigenpairs are
+  // refined by inverse iteration on the sparse pencil).
+  SublayerRule wide;
+  wide.max_wavenumber = 1000.0;
+  const ThinLayerModel graded(table2(), 2 * pi * 10.0, wide);
+  CHECK(graded.modal_error() < 1e-7);
+  CHECK_NEAR(graded.surface_compliance(0.1), table2().surface_compliance(0.1, 2 * pi * 10.0), 1e-3);
 }
 
 TEST(tlm_stiffness_is_symmetric) {

@@ -120,6 +120,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -127,6 +128,8 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 
 #include "railvib/conventions.hpp"
 #include "railvib/ground/layered_ground.hpp"
@@ -402,7 +405,15 @@ class ThinLayerModel {
       : omega_(omega), rule_(rule), sublayers_(discretise(ground, omega, rule)) {
     assemble();
     solve();
+    check_against_direct_solves();
   }
+
+  /// @brief The largest relative difference between the modal G and a direct solve of
+  /// the same matrices, at kappa = 0 and at kappa = 2 pi n / h_min (the shortest wave the
+  /// mesh resolves): the round-off of the eigen-solution, ~1e-10 normally. It grows when
+  /// the sublayers span many decades (max_wavenumber beyond ~1e3 shear wavenumbers), which
+  /// the caller should treat as a failure (the Python layer raises a warning above 1e-6).
+  Real modal_error() const { return modal_error_; }
 
   Real omega() const { return omega_; }
   const SublayerRule& rule() const { return rule_; }
@@ -538,15 +549,25 @@ class ThinLayerModel {
     X.topRows(n) = lu_xx.solve(rhs);
     X.bottomRows(n) = X2;
 
+    // Order the dofs node by node (U_0, W_0, U_1, W_1, ...): the matrix is then graded
+    // from large (thin sublayers at the surface) to small entries down its diagonal.
+    Eigen::MatrixXcd Y(2 * n, 2 * n);
+    const auto dof = [n](Eigen::Index r) { return (r % 2 == 0) ? r / 2 : n + r / 2; };
+    for (Eigen::Index c = 0; c < 2 * n; ++c)
+      for (Eigen::Index r = 0; r < 2 * n; ++r) Y(r, c) = X(dof(r), dof(c));
+
     // Balance the matrix (diagonal similarity, powers of 2: exact) before the QR
     // iterations: the nodal dofs of thin and thick sublayers differ in scale by (h1/h2)^2.
     Eigen::VectorXd scale = Eigen::VectorXd::Ones(2 * n);
-    balance(X, scale);
+    balance(Y, scale);
 
-    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(X, true);
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(Y, true);
     if (eig.info() != Eigen::Success) throw std::runtime_error("thin-layer eigenproblem did not converge");
     lambda_ = eig.eigenvalues();
-    Eigen::MatrixXcd psi = scale.asDiagonal() * eig.eigenvectors();
+    Eigen::MatrixXcd V = scale.asDiagonal() * eig.eigenvectors();
+    refine(V, dof);
+    Eigen::MatrixXcd psi(2 * n, 2 * n);
+    for (Eigen::Index r = 0; r < 2 * n; ++r) psi.row(dof(r)) = V.row(r);
 
     const Eigen::Index m = 2 * n;
     residue_ww_.resize(m);
@@ -574,6 +595,97 @@ class ThinLayerModel {
       }
       pml_fraction_(j) = total > 0.0 ? in_pml / total : 0.0;
       surface_share_(j) = peak > 0.0 ? (std::norm(a(0)) + k2abs * std::norm(b(0))) / peak : 0.0;
+    }
+  }
+
+  Complex direct_compliance(Real kappa) const {
+    const Eigen::MatrixXcd K = dynamic_stiffness(kappa);
+    Eigen::VectorXcd p = Eigen::VectorXcd::Zero(K.rows());
+    p(n_) = 1.0;  // W_0
+    return K.partialPivLu().solve(p)(n_);
+  }
+
+  void check_against_direct_solves() {
+    Real h_min = std::numeric_limits<Real>::infinity();
+    for (const auto& s : sublayers_) h_min = std::min(h_min, std::abs(s.thickness));
+    const Real kappa_top = 2.0 * pi / (rule_.sublayers_per_wavelength * h_min);
+    modal_error_ = 0.0;
+    for (Real kappa : {0.0, kappa_top}) {
+      const Complex direct = direct_compliance(kappa);
+      modal_error_ = std::max(modal_error_, std::abs(surface_compliance(kappa) - direct) / std::abs(direct));
+    }
+  }
+
+  /// Refines every eigenpair (lambda_j, column j of V, node-by-node dof order) by inverse
+  /// iteration on the sparse, well-scaled pencil Q + sigma P itself, and the eigenvalue by
+  /// the two-sided Rayleigh quotient with the left vector chi = (a; lambda b). The dense
+  /// eigen-solve of -P^{-1} Q has absolute errors ~ eps ||P^{-1} Q|| ~ eps / h_min^2, which
+  /// on a mesh graded over decades (a large max_wavenumber) ruin the small eigenvalues and
+  /// their vectors, and with them G at small kappa (30 % at kappa = 0 for kappa_max / k_S
+  /// = 1e4). A refined pair is kept only if its residual is smaller and its eigenvalue did
+  /// not jump to a neighbour.
+  template <class Dof>
+  void refine(Eigen::MatrixXcd& V, Dof dof) {
+    const Eigen::Index n = n_, m = 2 * n;
+    using Sparse = Eigen::SparseMatrix<Complex>;
+    std::vector<Eigen::Triplet<Complex>> tp, tq;
+    // inverse of dof(): position in the node-by-node order of a block-ordered dof
+    const auto pos = [n](Eigen::Index d) { return d < n ? 2 * d : 2 * (d - n) + 1; };
+    const Eigen::Index band = 2 * (rule_.element_order + 1);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = std::max<Eigen::Index>(0, i - band); j < std::min(n, i + band + 1); ++j) {
+        const auto add = [](std::vector<Eigen::Triplet<Complex>>& t, Eigen::Index r, Eigen::Index c, Complex v) {
+          if (v != Complex(0.0)) t.emplace_back(static_cast<int>(r), static_cast<int>(c), v);
+        };
+        add(tp, pos(i), pos(j), Axx_(i, j));
+        add(tp, pos(i), pos(n + j), Bxz_(i, j));
+        add(tp, pos(n + i), pos(n + j), Azz_(i, j));
+        add(tq, pos(i), pos(j), Cxx_(i, j));
+        add(tq, pos(n + i), pos(j), Bxz_(j, i));
+        add(tq, pos(n + i), pos(n + j), Czz_(i, j));
+      }
+    Sparse P(m, m), Q(m, m);
+    P.setFromTriplets(tp.begin(), tp.end());
+    Q.setFromTriplets(tq.begin(), tq.end());
+    const Real normP = P.norm(), normQ = Q.norm();
+    // D(lambda) psi: the left vector of a right one (W rows, the odd positions, times lambda)
+    const auto left = [m](const Eigen::VectorXcd& v, Complex lam) {
+      Eigen::VectorXcd c = v;
+      for (Eigen::Index r = 1; r < m; r += 2) c(r) *= lam;
+      return c;
+    };
+    const auto residual = [&](const Eigen::VectorXcd& v, Complex lam) {
+      return (Q * v + lam * (P * v)).norm() / ((normQ + std::abs(lam) * normP) * v.norm());
+    };
+    Eigen::SparseLU<Sparse> lu;
+    Sparse S = Q + P;
+    lu.analyzePattern(S);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      Complex lam = lambda_(j);
+      Eigen::VectorXcd v = V.col(j);
+      Real res = residual(v, lam);
+      const Real initial = res;
+      for (int step = 0; step < 2 && res > 1e-15; ++step) {
+        S = Q + lam * P;
+        lu.factorize(S);
+        if (lu.info() != Eigen::Success) break;
+        Eigen::VectorXcd x = lu.solve(Eigen::VectorXcd(P * v));
+        if (!x.allFinite() || x.norm() == 0.0) break;
+        x /= x.norm();
+        const Eigen::VectorXcd c = left(x, lam);
+        const Complex denom = c.transpose() * (P * x);
+        if (denom == Complex(0.0)) break;
+        const Complex lam_new = -Complex(c.transpose() * (Q * x)) / denom;
+        const Real res_new = residual(x, lam_new);
+        if (!(res_new < res) || std::abs(lam_new - lambda_(j)) > 1e-3 * std::abs(lambda_(j)) + 1e-300) break;
+        v = x;
+        lam = lam_new;
+        res = res_new;
+      }
+      if (res < initial) {
+        V.col(j) = v;
+        lambda_(j) = lam;
+      }
     }
   }
 
@@ -623,6 +735,7 @@ class ThinLayerModel {
   std::vector<bool> pml_node_;
   Eigen::VectorXcd lambda_, residue_ww_, residue_uu_, residue_uw_;
   Eigen::VectorXd pml_fraction_, surface_share_;
+  Real modal_error_ = 0.0;
 };
 
 }  // namespace railvib::ground
