@@ -111,9 +111,10 @@
 /// linear ones need n ~ 80 for 1 % at a pole.
 ///
 /// ## Cost
-/// The eigen-solve (Eigen's ComplexEigenSolver on the balanced 2n x 2n matrix -P^{-1} Q)
-/// is O((2n)^3) and dominates: for the Table 2 ground at the recommended size, 78 nodes
-/// and ~0.1 s at 20 Hz, 118 nodes and ~0.4 s at 80 Hz (2-core machine); each G(kappa)
+/// The eigen-solve (Eigen's ComplexEigenSolver on the balanced 2n x 2n matrix -P^{-1} Q,
+/// each pair then refined by inverse iteration on the sparse pencil, see refine()) is
+/// O((2n)^3) and dominates: for the Table 2 ground at the recommended size, 78 nodes
+/// and ~0.13 s at 20 Hz, 118 nodes and ~0.4 s at 80 Hz (2-core machine); each G(kappa)
 /// afterwards costs 2n complex divisions, 1.5 to 3 microseconds, as much as one exact
 /// stiffness-matrix evaluation. The exact method remains the production route; this one
 /// is the independent check, and gives the modes.
