@@ -10,12 +10,13 @@ from . import presets, roughness, spectra
 from .coupling import TrainModel, WheelRailResponse
 from .dispersion import DispersionCurves, dispersion_curves
 from .hertz_contact import HertzContact
-from .paper import reproduce_paper
 from .layered_ground import HalfSpace, Layer, LayeredGround, SingularPointWarning, rayleigh_wave_speed
+from .paper import reproduce_paper
 from .roughness import RoughnessSpectrum
 from .spectra import Prediction, predict
 from .strip_load import ground_under_track, strip_load_response, track_ground_stiffness
 from .suspensions import HystereticSpring, ParallelSpringDamper, SpringWithSeriesDamper
+from .thin_layer import ThinLayerAccuracyWarning, ThinLayerModel, thin_layer_compliance
 from .third_octave_bands import ThirdOctaveBands
 from .track_ground import ConvergenceWarning, MovingLoadResult, ResponseLine, TrackGround, WavenumberGrid
 from .track_models import BallastedTrack, Beam, Mass, SlabTrack, Spring, TrackStack
@@ -49,6 +50,8 @@ __all__ = [
     "SlabTrack",
     "Spring",
     "SpringWithSeriesDamper",
+    "ThinLayerAccuracyWarning",
+    "ThinLayerModel",
     "ThirdOctaveBands",
     "TrackGround",
     "TrackStack",
@@ -67,5 +70,6 @@ __all__ = [
     "roughness",
     "spectra",
     "strip_load_response",
+    "thin_layer_compliance",
     "track_ground_stiffness",
 ]
