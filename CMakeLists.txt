@@ -15,11 +15,11 @@ target_include_directories(railvib INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(railvib INTERFACE Eigen3::Eigen Threads::Threads)
 target_compile_features(railvib INTERFACE cxx_std_17)
-# Plain complex multiplication and division: without this flag g++ calls __muldc3/__divdc3
-# (C99 Annex G inf/NaN recovery) for every complex product, 2-3x slower in the ground
-# kernels. The engine's magnitudes (moduli ~1e9 Pa, wavenumbers <= 1e5 rad/m) stay far
-# from the overflow that the careful versions guard against.
-target_compile_options(railvib INTERFACE -fcx-limited-range)
+# Plain complex multiplication: without this flag g++ calls __muldc3 (C99 Annex G inf/NaN
+# recovery) for every complex product, 2-3x slower in the ground kernels. Fortran rules keep
+# the scaled (Smith) division, which the thin-layer eigen-refinement needs at its extreme
+# scales; -fcx-limited-range (naive division too) lost it precision.
+target_compile_options(railvib INTERFACE -fcx-fortran-rules)
 
 # -march=native is opt-in only: a binary built with it dies on an older CPU.
 option(RAILVIB_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)

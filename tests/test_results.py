@@ -10,7 +10,23 @@ import pytest
 
 import railvib as rv
 from railvib import results
-from fake_train_model import FakePrediction
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class PredictionLike:
+    """The attributes of railvib.Prediction that the writers read."""
+
+    band_centres: np.ndarray
+    level_total: np.ndarray
+    level_quasistatic: np.ndarray
+    level_dynamic: np.ndarray
+    passby_time: float
+    reference_velocity: float
+    speed: float
+    distances: np.ndarray
+    frequency: np.ndarray
+    velocity_total: np.ndarray
 
 CENTRES = 10.0 ** (np.arange(0, 4) / 10)          # 1 to 2 Hz, four bands
 DISTANCES = np.array([5.0, 10.0])
@@ -18,7 +34,7 @@ DISTANCES = np.array([5.0, 10.0])
 
 def prediction(speed=25.0, offset=0.0):
     total = np.array([[70.0, 71.0, 72.0, -np.inf], [60.0, 61.0, 62.0, 63.0]]) + offset
-    return FakePrediction(CENTRES, total, total - 3.0, total - 1.0, 0.92, 1e-9, speed, DISTANCES,
+    return PredictionLike(CENTRES, total, total - 3.0, total - 1.0, 0.92, 1e-9, speed, DISTANCES,
                           np.array([1.0, 2.0, 3.0]), np.array([[1e-12, 2e-12, 3e-12], [4e-12, 5e-12, 6e-12]]))
 
 
@@ -39,7 +55,7 @@ def test_json_keeps_values_and_writes_minus_infinity_as_null(tmp_path):
     assert document["units"]["levels"] == "dB re 1e-09 m/s" and document["metadata"] == {"title": "t"}
     entry = document["speeds"][0]
     assert entry["level_total"][0] == [70.0, 71.0, 72.0, None]
-    assert entry["frequency"] == [1.0, 2.0, 3.0] and entry["spectrum_total"][1][2] == 6e-12
+    assert entry["frequency"] == [1.0, 2.0, 3.0] and entry["velocity_total"][1][2] == 6e-12
 
 
 def test_spectra_csv_only_when_there_are_spectra(tmp_path):
@@ -63,7 +79,7 @@ def test_xarray_dims_and_netcdf_round_trip(tmp_path):
     xarray = pytest.importorskip("xarray")
     data = results.to_xarray([prediction(25.0), prediction(60.0, offset=5.0)])
     assert data["level_total"].dims == ("speed", "receiver", "band")
-    assert data["spectrum_total"].dims == ("speed", "receiver", "frequency")
+    assert data["velocity_total"].dims == ("speed", "receiver", "frequency")
     assert data["level_total"].sel(speed=60.0, receiver=10.0).values[0] == 65.0
     path = results.to_netcdf(tmp_path / "l.nc", [prediction(25.0), prediction(60.0, offset=5.0)])
     with xarray.open_dataset(path) as back:

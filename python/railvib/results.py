@@ -9,7 +9,7 @@ Everything here takes *prediction-like* objects: anything with
 - ``passby_time`` T [s] and ``reference_velocity`` v0 [m/s];
 - optionally ``distances`` [m] and ``speed`` [m/s] (else pass them), and spectra: ``frequency``
   (n_frequency,) [Hz] with any of :data:`SPECTRUM_NAMES` (n_receivers, n_frequency), their
-  unit in ``spectrum_unit`` if it has one.
+  unit in ``spectrum_unit`` if it has one (else :data:`VELOCITY_SPECTRUM_UNIT`).
 
 Several speeds are several predictions, given as a list with their speeds.
 """
@@ -33,6 +33,8 @@ __all__ = ["LEVEL_NAMES", "SPECTRUM_NAMES", "to_dataframe", "to_netcdf", "to_xar
 LEVEL_NAMES = ("level_total", "level_quasistatic", "level_dynamic")
 #: The spectrum attributes written when a prediction has them (with ``frequency``).
 SPECTRUM_NAMES = ("velocity_total", "velocity_quasistatic", "velocity_dynamic")
+#: The unit of those spectra: the velocity energy spectrum of one passby (paper Eq. 34).
+VELOCITY_SPECTRUM_UNIT = "m^2/s^2/Hz^2"
 
 
 def _as_list(predictions) -> list:
@@ -125,7 +127,7 @@ def write_spectra_csv(path, predictions, speeds=None, distances=None) -> Optiona
     names = list(_spectra(predictions[0]))
     with path.open("w", newline="", encoding="utf-8") as stream:
         writer = csv.writer(stream)
-        unit = getattr(predictions[0], "spectrum_unit", "")
+        unit = getattr(predictions[0], "spectrum_unit", VELOCITY_SPECTRUM_UNIT)
         writer.writerow(["speed [m/s]", "distance [m]", "frequency [Hz]"]
                         + [f"{n} [{unit}]" if unit else n for n in names])
         for p, speed in zip(predictions, speeds):
@@ -154,7 +156,7 @@ def results_document(predictions, speeds=None, distances=None, metadata: Optiona
     document = {
         "units": {"speed": "m/s", "distance": "m", "band_centres": "Hz", "passby_time": "s",
                   "reference_velocity": "m/s", "levels": _level_unit(first),
-                  **({"frequency": "Hz", "spectra": getattr(first, "spectrum_unit", "")} if _spectra(first) else {})},
+                  **({"frequency": "Hz", "spectra": getattr(first, "spectrum_unit", VELOCITY_SPECTRUM_UNIT)} if _spectra(first) else {})},
         "reference_velocity": float(first.reference_velocity),
         "distances": distances,
         "band_centres": [float(c) for c in first.band_centres],
@@ -179,7 +181,7 @@ def write_json(path, predictions, speeds=None, distances=None, metadata: Optiona
 
     Keys: units, reference_velocity [m/s], distances [m], band_centres [Hz], band_labels
     [Hz], and per speed: speed [m/s], passby_time [s], level_* (n_receivers x n_bands) [dB re
-    reference_velocity], frequency [Hz] and spectrum_* where present. Non-finite values
+    reference_velocity], frequency [Hz] and velocity_* where present. Non-finite values
     (the level of a band with no energy) are null.
     """
     path = Path(path)
@@ -244,7 +246,7 @@ def to_xarray(predictions, speeds=None, distances=None):
         for name in spectra:
             data[name] = (("speed", "receiver", "frequency"),
                           np.stack([np.real(np.asarray(getattr(p, name))) for p in predictions]),
-                          {"units": getattr(first, "spectrum_unit", "")})
+                          {"units": getattr(first, "spectrum_unit", VELOCITY_SPECTRUM_UNIT)})
     return xarray.Dataset(data, coords=coords, attrs={"reference_velocity": float(first.reference_velocity),
                                                       "reference_velocity_units": "m/s",
                                                       "source": "railvib (Sheng, Jones & Thompson 2004 model)"})

@@ -158,24 +158,19 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
     A WinklerFoundation gives ``_core.WinklerFoundation(stiffness, damping)``; a LayeredGround
     gives ``_core.LayeredGroundUnderTrack(ground, half_width, tolerance)``, or with
     ``tabulated=True`` a ``_core.TabulatedGroundUnderTrack`` around it: k_G tabulated on
-    geometric (beta, omega) grids of ratio 1 + eta_min/4 (eta_min the smallest loss factor of
-    the ground) for moving loads, where every wavenumber has its own frequency
-    (``cpp/include/railvib/ground/tabulated_ground_under_track.hpp``). All offer
+    geometric (beta, omega) grids of ratios 1 + eta_min/4 and 1 + eta_min/12 (eta_min the
+    smallest loss factor of the ground) for moving loads, where every wavenumber has its own
+    frequency (``cpp/include/railvib/ground/tabulated_ground_under_track.hpp``), one table
+    shared by every caller with the same ground and half-width. All offer
     ``stiffness(beta, omega)`` [N/m^2] and ``displacement(beta, omega, y)`` [m^2/N] at pairs
     (beta [rad/m], omega [rad/s]).
     """
     _check_ground(ground)
     if isinstance(ground, WinklerFoundation):
         return _core.WinklerFoundation(stiffness=ground.stiffness, damping=ground.damping)
-    tolerance = _check_tolerance(tolerance)
-    if tabulated:
-        # The table's nodes need not be more accurate than its interpolation (~2e-4): 1e-5
-        # keeps them 20x below it and makes the rows cheaper.
-        tolerance = max(tolerance, 1e-5)
-    exact = _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=_check_half_width(half_width),
-                                          tolerance=tolerance)
+    tolerance, b = _check_tolerance(tolerance), _check_half_width(half_width)
     if not tabulated:
-        return exact
+        return _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=b, tolerance=tolerance)
     materials = list(ground.layers) + ([ground.halfspace] if ground.halfspace is not None else [])
     loss = min(m.loss_factor for m in materials)
     # Features of k_G are about eta wide in ln(beta) and, for dispersive guided modes, down to
@@ -186,7 +181,9 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
     # cannot make the table explode; the error is then larger, and interpolation_error says so.
     wavenumber_ratio = 1.0 + min(max(loss / 4.0, 0.005), 0.05)
     omega_ratio = 1.0 + min(max(loss / 12.0, 0.002), 0.02)
-    return _shared_table(ground, exact.half_width, tolerance, wavenumber_ratio, omega_ratio)
+    # The table's nodes need not be more accurate than its interpolation (~2e-4): 1e-5 keeps
+    # them 20x below it and makes the rows cheaper.
+    return _shared_table(ground, b, max(tolerance, 1e-5), wavenumber_ratio, omega_ratio)
 
 
 @functools.lru_cache(maxsize=8)

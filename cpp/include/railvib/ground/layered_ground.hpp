@@ -73,12 +73,16 @@ class LayeredGround {
       return below;
     }
 
-    /// G at kappa [rad/m] [m^3/N]; +inf at the singular point.
+    /// G at kappa [rad/m] [m^3/N]; +inf at the singular point and on an exact pole.
     Complex surface_compliance(Real kappa) const {
       if (ground_->is_singular(kappa, omega_)) return Complex(std::numeric_limits<Real>::infinity(), 0.0);
       const Matrix2c K = surface_stiffness(kappa);
-      // (K^{-1})_{WW} = K_UU / det K
-      return K(0, 0) / (K(0, 0) * K(1, 1) - K(0, 1) * K(1, 0));
+      // (K^{-1})_{WW} = K_UU / det K. det K = 0 exactly only on a pole of an undamped
+      // ground (a surface mode at exactly this kappa): G is infinite there, returned as +inf
+      // like the singular point, never as inf/NaN from the division.
+      const Complex det = K(0, 0) * K(1, 1) - K(0, 1) * K(1, 0);
+      if (det == 0.0) return Complex(std::numeric_limits<Real>::infinity(), 0.0);
+      return K(0, 0) / det;
     }
 
    private:
