@@ -60,6 +60,10 @@ def plot_levels(prediction, distances: Optional[Sequence[float]] = None, *, titl
     axes.set_xlabel("one-third-octave band centre frequency [Hz]")
     axes.set_ylabel(f"vertical velocity level [dB re {float(prediction.reference_velocity):g} m/s]")
     axes.grid(True, which="major", alpha=0.3)
+    # An 80 dB window under the highest level: the quasi-static part falls by 200 dB over the
+    # bands and would otherwise squash the range a reader assesses (curves leave at the bottom).
+    top = float(np.nanmax(np.where(np.isfinite(prediction.level_total), prediction.level_total, np.nan)))
+    axes.set_ylim(top - 80.0, top + 5.0)
     axes.legend(fontsize="small", ncols=2 if len(distances) > 1 else 1)
     passby = f"T = {float(prediction.passby_time):.3g} s"
     axes.set_title(f"{title}   ({passby})" if title else f"ground vibration, {passby}", fontsize="medium")
