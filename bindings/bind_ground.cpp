@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "numpy_pairs.hpp"
 #include "railvib/ground/layered_ground.hpp"
 
 namespace py = pybind11;
@@ -15,7 +16,7 @@ using namespace railvib::ground;
 
 namespace {
 
-using RealArray = py::array_t<Real, py::array::c_style | py::array::forcecast>;
+using railvib::bindings::RealArray;
 
 Material material_from(const py::dict& d) {
   return Material{d["young_modulus"].cast<Real>(), d["poisson_ratio"].cast<Real>(), d["density"].cast<Real>(),
@@ -30,23 +31,6 @@ LayeredGround make_ground(const std::vector<py::dict>& layers, const std::option
   return LayeredGround(std::move(stack), below);
 }
 
-// Elementwise over two equally long 1D arrays (Python broadcasts beforehand).
-template <class F>
-py::array_t<Complex> elementwise(const RealArray& kappa, const RealArray& omega, F f) {
-  if (kappa.ndim() != 1 || omega.ndim() != 1 || kappa.shape(0) != omega.shape(0))
-    throw std::invalid_argument("kappa and omega must be 1D arrays of equal length");
-  const auto n = kappa.shape(0);
-  py::array_t<Complex> out(n);
-  const Real* k = kappa.data();
-  const Real* w = omega.data();
-  Complex* o = out.mutable_data();
-  {
-    py::gil_scoped_release release;
-    f(k, w, n, o);
-  }
-  return out;
-}
-
 }  // namespace
 
 void register_ground(py::module_& m) {
@@ -57,9 +41,9 @@ void register_ground(py::module_& m) {
       .def(
           "surface_compliance",
           [](const LayeredGround& g, const RealArray& kappa, const RealArray& omega) {
-            return elementwise(kappa, omega, [&](const Real* k, const Real* w, py::ssize_t n, Complex* o) {
+            return railvib::bindings::pairwise(kappa, "kappa", omega, "omega", [&](const Real* k, const Real* w, std::size_t n, Complex* o) {
               // Runs of equal omega (a kappa-table at one frequency) share one AtFrequency.
-              py::ssize_t i = 0;
+              std::size_t i = 0;
               while (i < n) {
                 const LayeredGround::AtFrequency at = g.at_frequency(w[i]);
                 for (; i < n && w[i] == at.omega(); ++i) o[i] = at.surface_compliance(k[i]);

@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "numpy_pairs.hpp"
 #include "railvib/ground/ground_under_track.hpp"
 #include "railvib/ground/layered_ground_under_track.hpp"
 #include "railvib/ground/tabulated_ground_under_track.hpp"
@@ -21,12 +22,9 @@ using namespace railvib::ground;
 
 namespace {
 
-using RealArray = py::array_t<Real, py::array::c_style | py::array::forcecast>;
-
-std::size_t length_of(const RealArray& a, const char* name) {
-  if (a.ndim() != 1) throw std::invalid_argument(std::string(name) + " must be a 1D array");
-  return static_cast<std::size_t>(a.shape(0));
-}
+using railvib::bindings::length_of;
+using railvib::bindings::pairwise;
+using railvib::bindings::RealArray;
 
 template <class T>
 bool registered() {
@@ -41,33 +39,16 @@ void register_ground_under_track(py::module_& m) {
         .def(
             "stiffness",
             [](const GroundUnderTrack& g, const RealArray& beta, const RealArray& omega) {
-              const std::size_t n = length_of(beta, "beta");
-              if (length_of(omega, "omega") != n) throw std::invalid_argument("beta and omega must be equally long");
-              py::array_t<Complex> out(static_cast<py::ssize_t>(n));
-              const Real* b = beta.data();
-              const Real* w = omega.data();
-              Complex* o = out.mutable_data();
-              {
-                py::gil_scoped_release release;
-                g.stiffness(b, w, n, o);
-              }
-              return out;
+              return pairwise(beta, "beta", omega, "omega",
+                              [&](const Real* b, const Real* w, std::size_t n, Complex* o) { g.stiffness(b, w, n, o); });
             },
             py::arg("beta"), py::arg("omega"), "k_G(beta [rad/m], omega [rad/s]) [N/m^2], elementwise")
         .def(
             "displacement",
             [](const GroundUnderTrack& g, const RealArray& beta, const RealArray& omega, Real y) {
-              const std::size_t n = length_of(beta, "beta");
-              if (length_of(omega, "omega") != n) throw std::invalid_argument("beta and omega must be equally long");
-              py::array_t<Complex> out(static_cast<py::ssize_t>(n));
-              const Real* b = beta.data();
-              const Real* w = omega.data();
-              Complex* o = out.mutable_data();
-              {
-                py::gil_scoped_release release;
+              return pairwise(beta, "beta", omega, "omega", [&](const Real* b, const Real* w, std::size_t n, Complex* o) {
                 g.displacement(b, w, n, y, o);
-              }
-              return out;
+              });
             },
             py::arg("beta"), py::arg("omega"), py::arg("y"), "H(beta, y, omega) per unit line force, elementwise");
   }

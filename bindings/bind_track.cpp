@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "numpy_pairs.hpp"
 #include "railvib/ground/ground_under_track.hpp"
 #include "railvib/ground/winkler_foundation.hpp"
 #include "railvib/moving_load/moving_load_fft.hpp"
@@ -25,32 +26,14 @@ using namespace railvib::moving_load;
 
 namespace {
 
-using RealArray = py::array_t<Real, py::array::c_style | py::array::forcecast>;
+using railvib::bindings::length_of;
+using railvib::bindings::RealArray;
 using ComplexArray = py::array_t<Complex, py::array::c_style | py::array::forcecast>;
-
-std::size_t length_of(const RealArray& a, const char* name) {
-  if (a.ndim() != 1) throw std::invalid_argument(std::string(name) + " must be a 1D array");
-  return static_cast<std::size_t>(a.shape(0));
-}
-
-void same_length(const RealArray& a, const RealArray& b) {
-  if (length_of(a, "beta") != length_of(b, "omega")) throw std::invalid_argument("beta and omega must be equally long");
-}
 
 // out[i] from call(beta, omega, n, out) over equally long 1D arrays, GIL released.
 template <class Call>
 py::array_t<Complex> pairwise(const RealArray& beta, const RealArray& omega, Call call) {
-  same_length(beta, omega);
-  const auto n = static_cast<std::size_t>(beta.shape(0));
-  py::array_t<Complex> out(n);
-  const Real* b = beta.data();
-  const Real* w = omega.data();
-  Complex* o = out.mutable_data();
-  {
-    py::gil_scoped_release release;
-    call(b, w, n, o);
-  }
-  return out;
+  return railvib::bindings::pairwise(beta, "beta", omega, "omega", call);
 }
 
 // nodes: [{"beams": [(EI, m, eta), ...], "mass": m}, ...]; springs: [(k, eta, m), ...]
@@ -182,8 +165,8 @@ void register_track(py::module_& m) {
       .def(
           "condense",
           [](const MovingLoad& ml, const RealArray& beta, const RealArray& omega) {
-            same_length(beta, omega);
-            const auto n = static_cast<std::size_t>(beta.shape(0));
+            const std::size_t n = length_of(beta, "beta");
+            if (length_of(omega, "omega") != n) throw std::invalid_argument("beta and omega must be equally long");
             py::array_t<Complex> kr(n), tg(n);
             const Real* b = beta.data();
             const Real* w = omega.data();
