@@ -190,7 +190,10 @@ class TrackGround:
         frequency: load frequency f [Hz] >= 0 (0: a moving constant load), a number or a 1D
         array; speed: c [m/s] >= 0; x: moving coordinate [m] (> 0 ahead of the load), any
         shape. Returns a complex array of shape ``frequency.shape + x.shape``, or with
-        ``full_output=True`` a :class:`MovingLoadResult` with the error estimate. tolerance:
+        ``full_output=True`` a :class:`MovingLoadResult` with the error estimate (of the
+        wavenumber rule; on a LayeredGround with ``ground_table=True`` it does not include the
+        interpolation of the k_G table, measured at <= 2e-4 of k_G for the paper's ground and
+        available as ``ground_under_track(..., tabulated=True).interpolation_error``). tolerance:
         target error relative to the largest |w| (including the one under the load); grid: a
         :class:`WavenumberGrid` to use instead of the automatic one; threads: load frequencies
         computed in parallel (the ground's engine must allow concurrent calls; the Winkler bed
