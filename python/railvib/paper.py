@@ -14,6 +14,9 @@ imported only inside :func:`_plot`.
 
 from __future__ import annotations
 
+import csv
+import io
+
 import os
 from pathlib import Path
 from typing import Iterable, Optional
@@ -37,7 +40,10 @@ ALL_FIGURES = (2, 3, 4, 8, 9, 10, 11, 13, 14, 15, 16, 17, 18, 19)
 
 def _write(out_dir: Path, name: str, frequency, columns: dict, title: str, ylabel: str, kind: str):
     path = out_dir / f"{name}.csv"
-    header = ",".join(["frequency [Hz]"] + list(columns))
+    # CSV-quoted, as names like "total, slab [dB]" hold commas (csv.reader reads them back).
+    line = io.StringIO()
+    csv.writer(line, lineterminator="").writerow(["frequency [Hz]"] + list(columns))
+    header = line.getvalue()
     data = np.column_stack([frequency] + [np.asarray(v, dtype=float) for v in columns.values()])
     np.savetxt(path, data, delimiter=",", header=f"{title}\n{header}", comments="# ")
     paths = [path]
