@@ -124,7 +124,7 @@ def _roughness_summary(name: str) -> str:
 
 def _preset_kinds() -> dict:
     from .presets.grounds import GROUNDS
-    from .presets.roughness import ROUGHNESS
+    from .presets.roughness_spectra import ROUGHNESS
     from .presets.tracks import TRACKS
     from .presets.vehicles import VEHICLES
     return {"grounds": (GROUNDS, lambda n: _ground_summary(presets.ground(n))),

@@ -5,7 +5,7 @@ tracks, Tables 3-4, over the ground of Table 2; roughness amplitude 0.1 mm) and 
 Mk 3 coach, Table 5, on the heavier, lighter and slab tracks, Tables 3, 4 and 6, at 25, 60 and
 83 m/s, receivers at 5, 10 and 20 m). In place of the paper's Fig. 12 profile (not tabulated in
 the paper) the project's ``combined_default`` roughness is used (ORE B176 low + ISO 3095:2013
-limit, :mod:`railvib.presets.roughness`), so levels are comparable in shape, not dB for dB.
+limit, :mod:`railvib.presets.roughness_spectra`), so levels are comparable in shape, not dB for dB.
 
 Each figure is written as CSV (first column the frequency [Hz], a header naming every
 column and its unit) and, when matplotlib is importable, as PNG. matplotlib is optional and

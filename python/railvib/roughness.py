@@ -331,14 +331,14 @@ def from_band_levels(wavelengths: Sequence[float], levels: Sequence[float], *,
 
 
 def preset(name: str, **options) -> RoughnessSpectrum:
-    """A roughness preset by name (railvib.presets.roughness has the data and sources).
+    """A roughness preset by name (railvib.presets.roughness_spectra has the data and sources).
 
     ``fra_class_1`` .. ``fra_class_6``, ``ore_b176_low``, ``ore_b176_high``,
     ``iso3095_2013_limit``, ``combined_default``. The closed-form presets take
     ``wavelength_range=(shortest, longest)`` [m]; by default they cover the whole bands
     0.05 m to 100 m (0.0447 to 112.2 m).
     """
-    from .presets.roughness import ROUGHNESS
+    from .presets.roughness_spectra import ROUGHNESS
     try:
         factory = ROUGHNESS[name]
     except KeyError:

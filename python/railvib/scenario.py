@@ -888,7 +888,7 @@ def _read_roughness(check: _Checker, raw, folder: Path) -> Optional[RoughnessSpe
     unit = check.choice(table, "unit", "roughness", ("cycle/m", "rad/m"), default="cycle/m")
     source = given[0]
     if source == "preset":
-        from .presets.roughness import ROUGHNESS
+        from .presets.roughness_spectra import ROUGHNESS
         name = _preset_name(check, table, "roughness", ROUGHNESS)
         window = check.numbers(table, "wavelength_range", "roughness", minimum_count=2)
         if window is not None and len(window) != 2:
