@@ -566,7 +566,7 @@ class ThinLayerModel {
     if (eig.info() != Eigen::Success) throw std::runtime_error("thin-layer eigenproblem did not converge");
     lambda_ = eig.eigenvalues();
     Eigen::MatrixXcd V = scale.asDiagonal() * eig.eigenvectors();
-    refine(V, dof);
+    refine(V);
     Eigen::MatrixXcd psi(2 * n, 2 * n);
     for (Eigen::Index r = 0; r < 2 * n; ++r) psi.row(dof(r)) = V.row(r);
 
@@ -625,8 +625,7 @@ class ThinLayerModel {
   /// their vectors, and with them G at small kappa (30 % at kappa = 0 for kappa_max / k_S
   /// = 1e4). A refined pair is kept only if its residual is smaller and its eigenvalue did
   /// not jump to a neighbour.
-  template <class Dof>
-  void refine(Eigen::MatrixXcd& V, Dof dof) {
+  void refine(Eigen::MatrixXcd& V) {
     const Eigen::Index n = n_, m = 2 * n;
     using Sparse = Eigen::SparseMatrix<Complex>;
     std::vector<Eigen::Triplet<Complex>> tp, tq;
