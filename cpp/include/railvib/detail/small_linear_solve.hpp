@@ -10,12 +10,11 @@
 
 #include <cmath>
 
+#include "railvib/detail/special_functions.hpp"
 #include "railvib/types.hpp"
 
 namespace railvib::detail {
 
-/// @brief |Re z| + |Im z|: a cheap magnitude for pivoting and convergence tests.
-inline Real magnitude_l1(Complex z) { return std::abs(z.real()) + std::abs(z.imag()); }
 
 /// @brief Solves A X = B for X (A: N x N, B: N x M), both passed by value and overwritten.
 template <int N, int M>

@@ -65,7 +65,7 @@ struct CentredValues {
   static void hyperbolic(Complex x, Real s, Complex& cosh_x, Complex& sinh_x_over) {
     const Complex e = std::exp(x), inverse = 1.0 / e;
     cosh_x = 0.5 * (e + inverse);
-    sinh_x_over = std::abs(x.real()) + std::abs(x.imag()) < 0.25 ? s * railvib::detail::sinhc(x)
+    sinh_x_over = railvib::detail::magnitude_l1(x) < 0.25 ? s * railvib::detail::sinhc(x)
                                                                  : s * (0.5 * (e - inverse) / x);
   }
 };
@@ -170,6 +170,20 @@ inline std::array<detail::Solution, 4> layer_solutions(const Layer& layer, Real 
   return layer_solutions(layer.thickness, WaveNumbers(layer.material, kappa, omega));
 }
 
+/// @brief kappa = omega = 0: the static one-dimensional column, shear mu/h on U and axial
+/// (lambda + 2 mu)/h = mu/(q h) on W, dofs as in layer_stiffness(); real moduli (sgn 0 = 0).
+template <class Scalar>
+Eigen::Matrix<Scalar, 4, 4> static_column_stiffness(const Material& material, Real h) {
+  const Real mu = material.shear_modulus();
+  const Real shear = mu / h, axial = mu / (material.shear_to_p_modulus_ratio() * h);
+  Eigen::Matrix<Scalar, 4, 4> K = Eigen::Matrix<Scalar, 4, 4>::Zero();
+  K(0, 0) = K(2, 2) = shear;
+  K(0, 2) = K(2, 0) = -shear;
+  K(1, 1) = K(3, 3) = axial;
+  K(1, 3) = K(3, 1) = -axial;
+  return K;
+}
+
 /// @brief Dynamic stiffness of a layer for P-SV motion.
 ///
 /// [F_top; F_bottom] = K [u_top; u_bottom] with the degrees of freedom ordered
@@ -179,17 +193,7 @@ inline std::array<detail::Solution, 4> layer_solutions(const Layer& layer, Real 
 /// @param kappa horizontal wavenumber [rad/m], >= 0
 /// @param omega angular frequency [rad/s]
 inline Matrix4c layer_stiffness(const Layer& layer, Real kappa, Real omega) {
-  const Real h = layer.thickness;
-  if (kappa == 0.0 && omega == 0.0) {
-    const Real mu = layer.material.shear_modulus();
-    const Real shear = mu / h, axial = mu / (layer.material.shear_to_p_modulus_ratio() * h);
-    Matrix4c K = Matrix4c::Zero();
-    K(0, 0) = K(2, 2) = shear;
-    K(0, 2) = K(2, 0) = -shear;
-    K(1, 1) = K(3, 3) = axial;
-    K(1, 3) = K(3, 1) = -axial;
-    return K;
-  }
+  if (kappa == 0.0 && omega == 0.0) return static_column_stiffness<Complex>(layer.material, layer.thickness);
   const auto basis = layer_solutions(layer, kappa, omega);
   // Displacements at the faces, and the external forces that hold them: -T at the top
   // (outward normal -z), +T at the bottom.

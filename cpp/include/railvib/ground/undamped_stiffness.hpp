@@ -24,6 +24,8 @@
 
 #include <Eigen/Core>
 
+#include "railvib/detail/special_functions.hpp"
+#include "railvib/ground/layer_stiffness_matrix.hpp"
 #include "railvib/ground/soil_layer.hpp"
 #include "railvib/types.hpp"
 
@@ -37,15 +39,6 @@ namespace detail {
 
 /// sqrt(kappa^2 - k^2) as (kappa - k)(kappa + k): relative accuracy near kappa = k.
 inline Real signed_square(Real kappa, Real k) { return (kappa - k) * (kappa + k); }
-
-/// sinh(z)/z for real z (series near 0, as railvib::detail::sinhc).
-inline Real sinhc_real(Real z) {
-  if (std::abs(z) < 0.25) {
-    const Real z2 = z * z;
-    return 1.0 + z2 / 6.0 * (1.0 + z2 / 20.0 * (1.0 + z2 / 42.0 * (1.0 + z2 / 72.0 * (1.0 + z2 / 110.0))));
-  }
-  return std::sinh(z) / z;
-}
 
 /// C = cosh(a s) and N = sinh(a s)/a for a^2 = x of either sign (a = i|a| for x < 0 gives
 /// cos(|a| s) and sin(|a| s)/|a|); both entire in x, so continuous through x = 0.
@@ -63,39 +56,6 @@ inline void centred_functions(Real x, Real s, Real& C, Real& N) {
     C = std::cos(a * s);
     N = std::sin(a * s) / a;
   }
-}
-
-/// (exp(-a z) - exp(-b z)) / (a - b), real a, b >= 0 (railvib::detail::exp_divided_difference).
-inline Real exp_divided_difference_real(Real a, Real b, Real z) {
-  const Real half_gap = 0.5 * (a - b) * z;
-  if (std::abs(half_gap) < 0.5) return -z * std::exp(-0.5 * (a + b) * z) * sinhc_real(half_gap);
-  return (std::exp(-a * z) - std::exp(-b * z)) / (a - b);
-}
-
-/// (cosh(a s) - cosh(b s)) / (a^2 - b^2) for real a, b (railvib::detail::cosh_divided_difference).
-inline Real cosh_divided_difference_real(Real a, Real b, Real s) {
-  return 0.5 * s * s * sinhc_real(0.5 * (a + b) * s) * sinhc_real(0.5 * (a - b) * s);
-}
-
-/// (sinh(a s)/a - sinh(b s)/b) / (a^2 - b^2) for real a, b
-/// (railvib::detail::sinh_over_divided_difference: series while |a s|, |b s| <= 3).
-inline Real sinh_over_divided_difference_real(Real a, Real b, Real s) {
-  const Real reach = std::max(std::abs(a), std::abs(b)) * std::abs(s);
-  if (reach <= 3.0) {
-    const Real x1 = a * a, x2 = b * b, s2 = s * s;
-    Real h = 1.0, x2_power = 1.0, coefficient = s * s2 / 6.0;
-    Real sum = coefficient;
-    for (int n = 2; n < 40; ++n) {
-      x2_power *= x2;
-      h = x1 * h + x2_power;
-      coefficient *= s2 / (Real(2 * n) * Real(2 * n + 1));
-      const Real term = coefficient * h;
-      sum += term;
-      if (std::abs(term) < 1e-17 * std::abs(sum)) break;
-    }
-    return sum;
-  }
-  return (s * sinhc_real(a * s) - s * sinhc_real(b * s)) / ((a - b) * (a + b));
 }
 
 inline Vector4r mirror_real(const Vector4r& v) { return Vector4r(v(0), -v(1), -v(2), v(3)); }
@@ -122,15 +82,7 @@ inline Vector4r mirror_real(const Vector4r& v) { return Vector4r(v(0), -v(1), -v
 inline Matrix4r undamped_layer_stiffness(const Material& material, Real thickness, Real kappa, Real omega) {
   const Real h = thickness;
   const Real mu = material.shear_modulus(), q = material.shear_to_p_modulus_ratio();
-  if (kappa == 0.0 && omega == 0.0) {
-    const Real shear = mu / h, axial = mu / (q * h);
-    Matrix4r K = Matrix4r::Zero();
-    K(0, 0) = K(2, 2) = shear;
-    K(0, 2) = K(2, 0) = -shear;
-    K(1, 1) = K(3, 3) = axial;
-    K(1, 3) = K(3, 1) = -axial;
-    return K;
-  }
+  if (kappa == 0.0 && omega == 0.0) return static_column_stiffness<Real>(material, h);
   const Real k = kappa;
   const Real ks2 = material.density * omega * omega / mu;
   const Real ks = std::sqrt(ks2), kp = std::sqrt(q) * ks;
@@ -164,8 +116,8 @@ inline Matrix4r undamped_layer_stiffness(const Material& material, Real thicknes
     odd1 = P_odd(Ca, -Na);
     if (ks2 < k * k) {
       // Static combinations (layer_stiffness_matrix.hpp), at the top (odd parts negated).
-      const Real dC = detail::cosh_divided_difference_real(a, b, s);
-      const Real dN = -detail::sinh_over_divided_difference_real(a, b, s);
+      const Real dC = railvib::detail::cosh_divided_difference(a, b, s);
+      const Real dN = -railvib::detail::sinh_over_divided_difference(a, b, s);
       const Real r = 1.0 - q;
       const Real X = a2 * r * dN + q * Nb, Y = -b2 * r * dN + Na;
       even2 = Vector4r(k * r * dC, X, mu * k * (2.0 * X - Nb), mu * (2.0 * k * k * r * dC - Ca));
@@ -180,7 +132,7 @@ inline Matrix4r undamped_layer_stiffness(const Material& material, Real thicknes
     const Vector4r vS(b, -k, -mu * zeta, 2.0 * mu * k * b);
     // (P - S)/k_S^2 normalised at the top, its state at the bottom, and its mirror image.
     const Vector4r dPS(1.0 / (k + b), q / (k + a), mu * (2.0 * k * q / (k + a) - 1.0), mu * ks2 / ((k + b) * (k + b)));
-    const Vector4r Q_bottom = dPS * Ea + vS * ((1.0 - q) / (a + b) * detail::exp_divided_difference_real(a, b, h));
+    const Vector4r Q_bottom = dPS * Ea + vS * ((1.0 - q) / (a + b) * railvib::detail::exp_divided_difference(a, b, h));
     even2 = dPS + detail::mirror_real(Q_bottom);
     odd2 = dPS - detail::mirror_real(Q_bottom);
   } else {  // travelling P (reach_p > 2), centred S (reach_s < 1/2): b^2 < a^2 always
