@@ -180,6 +180,30 @@ void register_track(py::module_& m) {
           },
           py::arg("beta"), py::arg("omega"), "(K_R [N/m^2], T_G [-]) at pairs (beta [rad/m], omega [rad/s])")
       .def(
+          "condense_on",
+          [](const MovingLoad& ml, const RealArray& beta, const RealArray& omega, const ComplexArray& ground_stiffness) {
+            const std::size_t n = length_of(beta, "beta");
+            if (length_of(omega, "omega") != n || length_of(ground_stiffness, "ground_stiffness") != n)
+              throw std::invalid_argument("beta, omega and ground_stiffness must be equally long");
+            py::array_t<Complex> kr(n), tg(n);
+            const Real* b = beta.data();
+            const Real* w = omega.data();
+            const Complex* g = ground_stiffness.data();
+            Complex* k = kr.mutable_data();
+            Complex* t = tg.mutable_data();
+            {
+              py::gil_scoped_release release;
+              for (std::size_t i = 0; i < n; ++i) {
+                const auto c = ml.coupling().track().condense(b[i], w[i], g[i]);
+                k[i] = c.rail_stiffness;
+                t[i] = c.ground_force;
+              }
+            }
+            return py::make_tuple(kr, tg);
+          },
+          py::arg("beta"), py::arg("omega"), py::arg("ground_stiffness"),
+          "(K_R [N/m^2], T_G [-]) at pairs (beta, omega) on a given k_G [N/m^2] (no ground call)")
+      .def(
           "ground_displacement",
           [](const MovingLoad& ml, const RealArray& beta, const RealArray& omega, Real y) {
             return pairwise(beta, omega, [&](const Real* b, const Real* w, std::size_t n, Complex* o) {

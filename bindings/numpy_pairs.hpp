@@ -17,7 +17,9 @@ namespace py = pybind11;
 using RealArray = py::array_t<Real, py::array::c_style | py::array::forcecast>;
 
 /// Length of a 1D array; ValueError naming it otherwise.
-inline std::size_t length_of(const RealArray& a, const char* name) {
+/// Length of a 1D array (real or complex), else std::invalid_argument naming it.
+template <typename Array>
+std::size_t length_of(const Array& a, const char* name) {
   if (a.ndim() != 1) throw std::invalid_argument(std::string(name) + " must be a 1D array");
   return static_cast<std::size_t>(a.shape(0));
 }

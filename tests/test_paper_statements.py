@@ -115,9 +115,15 @@ def test_slab_track_at_10_m_compared_with_the_heavier_track(mk3_60):
     # 60 m/s, 10 m): the slab's quasi-static level is lower by 10 dB at 10 Hz rising to 28 dB
     # at 25 Hz (its T_G is 0.3 of the heavier track's at beta = 1 rad/m), but the total is
     # dominated by the dynamic part from about 3 Hz, and the dynamic level on the slab is
-    # within 3.4 dB of the heavier track's up to 12.5 Hz and 2-6 dB higher at 16-25 Hz
-    # (a stiffer track: larger wheel-rail forces). An open disagreement, reported in the
-    # closing note; nothing is tuned.
+    # within 3.4 dB of the heavier track's up to 12.5 Hz and 2-6 dB higher at 16-25 Hz.
+    # The wheel-rail forces are the same on both tracks to < 1 dB below 40 Hz (the wheels
+    # follow the profile); the difference is the force passed to the ground at the small
+    # wavenumbers that radiate (|beta*| < 2 pi f / 77 m/s), where EI_slab beta^4 << k_G and
+    # T_G is set by the track mass: 1620 kg/m for the slab against 3910 kg/m for the heavier
+    # track, whose mass lowers T_G above ~16 Hz (0.45 against 0.73 at 20 Hz, beta = 0.2).
+    # The quasi-static gap is at most the slab's T_G ratio at beta = 2 pi f / c, under 1 dB
+    # below 5 Hz at 60 m/s, so no roughness makes the total 20 dB lower up to 25 Hz. An open
+    # disagreement, reported in the closing note; nothing is tuned.
     slab, heavier = mk3_60["sheng2004_slab"], mk3_60["sheng2004_heavier"]
     bands = slab.band_nominal
     qs_gap = heavier.level_quasistatic[1] - slab.level_quasistatic[1]
@@ -136,3 +142,24 @@ def test_rise_16_to_20_hz_at_83_m_s(moving_layered):
                       bands=rv.ThirdOctaveBands(8.0, 31.5))
     qs = dict(zip(p.band_nominal, p.level_quasistatic[0]))
     assert qs[20.0] - qs[12.5] > 3.0, qs
+
+
+def test_slab_ground_force_at_radiating_wavenumbers_is_set_by_mass_not_bending():
+    # The evidence behind the open slab disagreement above: at beta = 0.2 rad/m (a wavelength
+    # of 31 m, inside the radiating range |beta| < 2 pi f / 77 m/s at 20 Hz) the slab passes
+    # 0.73 of the rail force to the ground against 0.45 for the heavier ballasted track.
+    # Giving the slab the heavier track's mass (3790 kg/m beside the rail's 120) brings it to
+    # within 0.03 of the ballasted value, while cutting its bending stiffness to the rail's
+    # (1.26e7 N m^2) changes it by < 1 %: EI beta^4 = 1.8e5 N/m^2 is negligible beside
+    # k_G ~ 7e7 there. Tolerances: 0.03 and 1 % are 3-10x the differences measured.
+    from dataclasses import replace
+    ground = rv.presets.ground("sheng2004")
+    slab = rv.presets.track("sheng2004_slab")
+
+    def transfer(track):
+        return abs(rv.TrackGround(track, ground).rail_stiffness(0.2, 20.0)[1])
+
+    t_slab, t_heavier = transfer(slab), transfer(rv.presets.track("sheng2004_heavier"))
+    assert 0.70 < t_slab < 0.76 and 0.42 < t_heavier < 0.48
+    assert abs(transfer(replace(slab, slab_mass=3790.0)) - t_heavier) < 0.03
+    assert abs(transfer(replace(slab, slab_bending_stiffness=1.26e7)) / t_slab - 1.0) < 0.01

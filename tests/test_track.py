@@ -162,3 +162,22 @@ def test_tracks_are_frozen():
     track = rv.presets.track("sheng2004_lighter")
     with pytest.raises(AttributeError):
         track.rail_mass = 1.0
+
+
+@pytest.mark.parametrize("track", ["sheng2004_heavier", "sheng2004_slab"])
+def test_ground_transfer_equals_condensation_times_strip_load(track):
+    # ground_transfer takes k_G = 1/H(beta, 0) from the same strip-load panels as H at the
+    # offsets; it must equal T_G from rail_stiffness (k_G integrated separately, to 1e-6)
+    # times strip_load_response (to 1e-6) within the 1e-4 asked: 5e-4 relative, plus the
+    # strip integrals' documented absolute floor where H has decayed far below the
+    # centreline value (1e-4 x tolerance x the integrand's magnitude, a few |H(beta, 0)|):
+    # 1e-6 |H(beta, 0)| (e.g. y = 20 m, beta = 3 rad/m, where |H| ~ 1e-12 |H(beta, 0)|).
+    tg = rv.TrackGround(rv.presets.track(track), rv.presets.ground("sheng2004"))
+    beta, y = np.array([-3.0, -0.4, 0.0, 0.05, 0.7, 2.5]), np.array([5.0, 10.0, 20.0])
+    for f in (2.0, 16.0, 63.0):
+        transfer, H = tg.ground_transfer(beta, y, f, tolerance=1e-4)
+        expected_T = tg.rail_stiffness(beta, f)[1]
+        expected_H = rv.strip_load_response(tg.ground, beta, y, f, half_width=1.35, tolerance=1e-6)
+        centre = np.abs(rv.strip_load_response(tg.ground, beta, 0.0, f, half_width=1.35))[:, None]
+        assert np.allclose(transfer, expected_T, rtol=5e-4, atol=0)
+        assert np.all(np.abs(H - expected_H) <= 5e-4 * np.abs(expected_H) + 1e-6 * centre)

@@ -183,18 +183,20 @@ class TrainModel:
         the train drops out of Q, which leaves it smooth in Omega.
         """
         f = omega / TWO_PI
-        magnitude = np.abs(f)
-        x = np.log(magnitude)
-        grid = np.log(table_frequency)
-        rail = np.empty((f.size, self._distances.size), dtype=complex)
-        for j in range(self._distances.size):
-            rail[:, j] = (np.interp(x, grid, table_values[:, j].real)
-                          + 1j * np.interp(x, grid, table_values[:, j].imag))
+        # linear in log f between the two table points around |f| (np.interp's rule, clamped),
+        # with one set of weights for all distances
+        x, grid = np.log(np.abs(f)), np.log(table_frequency)
+        lower = np.clip(np.searchsorted(grid, x) - 1, 0, max(grid.size - 2, 0))
+        upper = np.minimum(lower + 1, grid.size - 1)
+        span = grid[upper] - grid[lower]
+        t = np.clip(np.divide(x - grid[lower], span, out=np.zeros_like(x), where=span > 0), 0.0, 1.0)[:, None]
+        rail = table_values[lower] * (1.0 - t) + table_values[upper] * t
         rail = np.where((f < 0)[:, None], np.conj(rail), rail)
         coupling, _ = self._coupling_matrix(f, rail[:, self._distance_index])
-        beta = omega / speed
-        phase = np.exp(-1j * beta[:, None, None] * (self._positions[:, None] - self._positions[None, :])[None])
-        return _solve(coupling * phase, -np.ones((f.size, self._positions.size), dtype=complex))
+        # exp(-i beta (a_l - a_k)) = e_l conj(e_k), e_l = exp(-i beta a_l)
+        e = np.exp(-1j * (omega / speed)[:, None] * self._positions[None, :])
+        coupling *= e[:, :, None] * np.conj(e)[:, None, :]
+        return _solve(coupling, -np.ones((f.size, self._positions.size), dtype=complex))
 
     def predict(self, speed, distances, roughness, **options):
         """Ground vibration at fixed points beside the track (paper Eq. 24-35):

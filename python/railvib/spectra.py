@@ -34,8 +34,8 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    width ``k_s / quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the
    slowest Rayleigh speed of the ground: every propagating wave lies inside, and the damped
    Rayleigh peaks, of relative width ~ eta/2, get >= 3 cells) and cells of width
-   ``min(4 k_s / quadrature_points, 0.25 / y_max)`` out to ``2 k_s + 12 / y_min``, beyond which
-   |U|^2 has decayed like exp(-2 |beta*| y) by more than e^-24. Nodes where P_z = 0 (outside
+   ``min(4 k_s / quadrature_points, 0.25 / y_max)`` out to ``2 k_s + 8 / y_min``, beyond which
+   |U|^2 has decayed like exp(-2 |beta*| y) by more than e^-16. Nodes where P_z = 0 (outside
    the roughness range) are dropped, so Omega = 0 is never a node.
 3. Observation frequencies: the smooth ground and force factors
    ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` are computed at
@@ -56,7 +56,6 @@ from ._validation import finite_array, finite_number
 from .conventions import REFERENCE_VELOCITY, TWO_PI
 from .layered_ground import LayeredGround
 from .roughness import RoughnessSpectrum
-from .strip_load import strip_load_response
 from .third_octave_bands import ThirdOctaveBands, _bands, decibels, integrate_bands
 
 #: Band centres the prediction can compute [Hz] (IEC 61260-1 base-10): 1 to 250 Hz.
@@ -68,8 +67,10 @@ FREQUENCIES_PER_BAND = 4
 QUADRATURE_POINTS = 48
 FORCE_POINTS_PER_DECADE = 40
 GROUND_TOLERANCE = 1e-4
-#: exp(-2 |beta*| y) beyond 2 k_s + DECAY / y_min is below e^-24 (1e-10).
-DECAY = 12.0
+#: exp(-2 |beta*| y) beyond 2 k_s + DECAY / y_min is below e^-16 (1e-7 of its value at 2 k_s).
+#: DECAY = 12 (e^-24) moved no band level by more than 0.025 dB (Mk 3, 25 and 60 m/s, 5-20 m),
+#: which is the change of the cell layout, the quadrature's own discretisation error.
+DECAY = 8.0
 #: Points per period of the fastest array-factor phase exp(i 2 pi f span / c).
 PHASE_POINTS = 16
 
@@ -201,8 +202,6 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     import time
     timing = {}
     tg = model.track_ground
-    ground = tg.ground
-    half_width = 0.5 * tg.track.as_stack().contact_width
     positions = model._positions
     loads = np.asarray(model.train.static_axle_loads, dtype=float)
     c = speed
@@ -250,8 +249,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         omega = TWO_PI * f
         t0 = time.perf_counter()
         betas = np.concatenate([beta_star, [-omega / c]])
-        _, transfer = tg.rail_stiffness(betas, f)
-        H = strip_load_response(ground, betas, y, f, half_width=half_width, tolerance=settings.ground_tolerance)
+        transfer, H = tg.ground_transfer(betas, y, f, tolerance=settings.ground_tolerance)
         U = transfer[:, None] * H                      # (n_nodes + 1, n_y) [m^2/N]
         t_ground += time.perf_counter() - t0
         g_qs[i] = np.abs(U[-1]) ** 2 / c ** 2

@@ -24,7 +24,7 @@ from ._validation import finite_array, finite_number
 from .conventions import angular_frequency
 from .layered_ground import LayeredGround
 from .track_models import BallastedTrack, SlabTrack, TrackStack
-from .strip_load import ground_under_track
+from .strip_load import ground_under_track, strip_load_response
 from .winkler import WinklerFoundation
 
 DEFAULT_TOLERANCE = 1e-6
@@ -141,6 +141,34 @@ class TrackGround:
         kr, tg = self._engine.condense(beta=np.ascontiguousarray(beta).ravel(),
                                        omega=np.ascontiguousarray(angular_frequency(freq)).ravel())
         return kr.reshape(beta.shape), tg.reshape(beta.shape)
+
+    def ground_transfer(self, wavenumber, offsets, frequency, *, tolerance: float = 1e-4):
+        """``(T_G, H)`` at one frequency: U = T_G H is the ground-surface displacement at
+        offset y per unit rail force [m^2/N] (a stationary harmonic, omega = 2 pi f).
+
+        wavenumber: beta [rad/m], 1D; offsets: y [m] (1D); frequency f [Hz] (one value).
+        Returns T_G (n_beta,) and H (n_beta, n_offsets). On a LayeredGround one strip-load
+        evaluation gives H on the centreline and at every offset from the same panels (one
+        table of G): k_G = 1 / H(beta, 0) condenses the track, so the ground is integrated
+        once, not twice. ``tolerance``: relative accuracy of every H (strip_load_response).
+        """
+        beta = np.atleast_1d(finite_array("wavenumber [rad/m]", wavenumber))
+        y = np.atleast_1d(finite_array("offsets [m]", offsets))
+        if beta.ndim != 1 or y.ndim != 1:
+            raise ValueError("wavenumber and offsets must be numbers or 1D arrays")
+        f = finite_number("frequency [Hz]", frequency)
+        if not isinstance(self.ground, LayeredGround):
+            H = strip_load_response(self.ground, beta, y, f)
+            return self.rail_stiffness(beta, f)[1], H
+        half_width = 0.5 * self.track.as_stack().contact_width
+        H = strip_load_response(self.ground, beta, np.concatenate([[0.0], y]), f, half_width=half_width,
+                                tolerance=tolerance)
+        with np.errstate(divide="ignore"):
+            k_G = np.where(np.isinf(H[:, 0].real), 0.0, 1.0 / H[:, 0])
+        omega = np.full(beta.shape, float(angular_frequency(f)))
+        _, transfer = self._engine.condense_on(beta=np.ascontiguousarray(beta, dtype=float), omega=omega,
+                                              ground_stiffness=np.ascontiguousarray(k_G, dtype=complex))
+        return transfer, H[:, 1:]
 
     # ------------------------------------------------------------------ moving loads
     @staticmethod
