@@ -94,7 +94,7 @@ void register_strip_load(py::module_& m) {
            py::arg("omega_max"), "k_G tabulated on geometric (beta [rad/m], omega [rad/s]) grids for moving loads")
       .def_property_readonly("wavenumber_nodes", &TabulatedGroundUnderTrack::wavenumber_nodes)
       .def_property_readonly("frequency_nodes", &TabulatedGroundUnderTrack::frequency_nodes)
-      .def_property_readonly("rows_built", &TabulatedGroundUnderTrack::rows_built)
+      .def_property_readonly("nodes_built", &TabulatedGroundUnderTrack::nodes_built)
       .def(
           "interpolation_error",
           [](const TabulatedGroundUnderTrack& g, Real omega_low, Real omega_high, std::size_t probes) {

@@ -182,7 +182,7 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
     wavenumber_ratio = 1.0 + min(max(loss / 4.0, 0.005), 0.05)
     omega_ratio = 1.0 + min(max(loss / 12.0, 0.002), 0.02)
     # The table's nodes need not be more accurate than its interpolation (~2e-4): 1e-5 keeps
-    # them 20x below it and makes the rows cheaper.
+    # them 20x below it and makes the nodes cheaper.
     return _shared_table(ground, b, max(tolerance, 1e-5), wavenumber_ratio, omega_ratio)
 
 
@@ -190,7 +190,7 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
 def _shared_table(ground, half_width, tolerance, wavenumber_ratio, omega_ratio):
     """One table per (ground, half-width, grid): k_G depends on nothing else (not on the track,
     the speed or the load frequency), so every TrackGround on the same ground and contact width
-    shares the rows already built. The table is thread-safe; a LayeredGround is frozen and
+    shares the nodes already built. The table is thread-safe; a LayeredGround is frozen and
     hashable by value."""
     exact = _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=half_width, tolerance=tolerance)
     return _core.TabulatedGroundUnderTrack(exact=exact, wavenumber_ratio=wavenumber_ratio, omega_ratio=omega_ratio,

@@ -43,6 +43,9 @@ class LayeredGroundUnderTrack final : public GroundUnderTrack {
   }
 
   const LayeredGround& ground() const { return ground_; }
+  /// The integrals at one |omega| [rad/s] (one kappa-table), for callers that evaluate the
+  /// same frequency in several batches (H(beta, y, -omega) is the conjugate).
+  StripLoadIntegrals integrals(Real omega) const { return StripLoadIntegrals(ground_, std::abs(omega), half_width_, tolerance_); }
   Real half_width() const { return half_width_; }
   Real tolerance() const { return tolerance_; }
 

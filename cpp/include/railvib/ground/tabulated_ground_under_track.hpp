@@ -17,9 +17,15 @@
 /// fixed omega and about eta omega (c_g / c) in omega at fixed beta, c and c_g the phase and
 /// group speeds of the mode. A dispersive mode (c_g < c) is therefore narrower in omega:
 /// for the Table 2 ground measured about 5 % wide at 37 Hz, beta = 1.65 rad/m (half of
-/// eta). Hence r_w is finer than r_b (python/railvib/strip_load.py chooses them). A row (all
-/// beta at one omega_j) costs one kappa-table and M+1 strip integrals; rows are built when
-/// first needed, on every core, and kept.
+/// eta). Hence r_w is finer than r_b (python/railvib/strip_load.py chooses them).
+///
+/// Lazy blocks. The nodes are built in blocks of `block` consecutive wavenumbers of one row
+/// when an interpolation stencil first reads them, on every core, and kept. A moving-load
+/// line crosses each row omega_j at one beta (beta = (Omega -+ omega_j) / c), so a
+/// prediction reads only part of each row: for a Mk 3 at 60 m/s, 57 % of the nodes of the
+/// rows it touches with blocks of 16 (42 % node by node), where whole rows cost 100 %. A
+/// row's kappa-table (one per omega_j, ~1-2 ms, as much as ~4 blocks) is kept until all its
+/// blocks exist, so that the lines' many small requests on one row pay for it once.
 ///
 /// What is not interpolated goes to the exact ground: |beta| < beta_min or > beta_max,
 /// |omega| < omega_min or > omega_max (there the pair lies near the ray of a feature closer
@@ -31,6 +37,7 @@
 /// it against the exact ground at probe points midway between nodes, and the tests assert it.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -75,16 +82,25 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     for (int j = 0; j <= J; ++j) omegas_[j] = omega_min_ * std::exp(j * log_omega_ratio_);
     beta_max_ = betas_.back();
     omega_max_ = omegas_.back();
-    rows_.resize(J + 1);
+    blocks_per_row_ = (betas_.size() + block - 1) / block;
+    blocks_.resize(omegas_.size() * blocks_per_row_);
+    ready_ = std::make_unique<std::atomic<bool>[]>(blocks_.size());
+    for (std::size_t k = 0; k < blocks_.size(); ++k) ready_[k].store(false, std::memory_order_relaxed);
+    integrals_.resize(omegas_.size());
   }
+
+  /// Wavenumber nodes per lazily built block.
+  static constexpr std::size_t block = 16;
 
   const LayeredGroundUnderTrack& exact() const { return *exact_; }
   std::size_t wavenumber_nodes() const { return betas_.size(); }
   std::size_t frequency_nodes() const { return omegas_.size(); }
-  /// Rows built so far (each one kappa-table and wavenumber_nodes() strip integrals).
-  std::size_t rows_built() const {
+  /// Nodes built so far (each one strip integral; plus one kappa-table per row touched).
+  std::size_t nodes_built() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return static_cast<std::size_t>(std::count_if(rows_.begin(), rows_.end(), [](const auto& r) { return !r.empty(); }));
+    std::size_t count = 0;
+    for (const auto& b : blocks_) count += b.size();
+    return count;
   }
 
   /// k_G(beta, omega) [N/m^2] for n pairs.
@@ -100,7 +116,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
         throw std::invalid_argument("beta and omega must be finite");
       if (!tabulated(beta[i], omega[i])) exact_pairs.push_back(i);
     }
-    ensure_rows(omega, n);
+    ensure_blocks(beta, omega, n);
     for (std::size_t i = 0; i < n; ++i)
       if (tabulated(beta[i], omega[i])) out[i] = interpolate(std::abs(beta[i]), omega[i]);
     if (!exact_pairs.empty()) {
@@ -128,7 +144,8 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
 
   /// @brief The largest relative interpolation error |k - k_exact| / |k_exact| at `probes`
   /// points midway between nodes in both directions, spread over the rows with omega_j in
-  /// [omega_low, omega_high] [rad/s] (builds those rows). Costs about one kappa-table per probe.
+  /// [omega_low, omega_high] [rad/s] (builds the blocks they read). Costs about one
+  /// kappa-table per probe.
   Real interpolation_error(Real omega_low, Real omega_high, std::size_t probes) const {
     std::vector<Real> b, w;
     const Real j_low = std::log(std::max(omega_low, omega_min_) / omega_min_) / log_omega_ratio_;
@@ -143,7 +160,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     }
     std::vector<Complex> exact(b.size());
     exact_->stiffness(b.data(), w.data(), b.size(), exact.data());
-    ensure_rows(w.data(), w.size());
+    ensure_blocks(b.data(), w.data(), w.size());
     Real worst = 0.0;
     for (std::size_t p = 0; p < b.size(); ++p)
       worst = std::max(worst, std::abs(interpolate(b[p], w[p]) - exact[p]) / std::abs(exact[p]));
@@ -157,40 +174,69 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   }
 
 
-  /// Builds every row the tabulated pairs of a batch will read.
-  void ensure_rows(const Real* omega, std::size_t n) const {
-    std::vector<int> wanted;
+  /// Builds every block the tabulated pairs of a batch will read.
+  void ensure_blocks(const Real* beta, const Real* omega, std::size_t n) const {
+    const int rows = static_cast<int>(omegas_.size()), nodes = static_cast<int>(betas_.size());
+    std::vector<std::size_t> wanted;  // j * blocks_per_row_ + k
     for (std::size_t i = 0; i < n; ++i) {
-      const Real w = std::abs(omega[i]);
-      if (w < omega_min_ || w > omega_max_) continue;
-      const int base = stencil_base(std::log(w / omega_min_) / log_omega_ratio_, static_cast<int>(omegas_.size()));
-      for (int j = base; j < base + 4; ++j) wanted.push_back(j);
+      if (!tabulated(beta[i], omega[i])) continue;
+      const int j0 = stencil_base(std::log(std::abs(omega[i]) / omega_min_) / log_omega_ratio_, rows);
+      const int m0 = stencil_base(std::log(std::abs(beta[i]) / beta_min_) / log_beta_ratio_, nodes);
+      const std::size_t k0 = static_cast<std::size_t>(m0) / block, k1 = static_cast<std::size_t>(m0 + 3) / block;
+      for (int j = j0; j < j0 + 4; ++j)
+        for (std::size_t k = k0; k <= k1; ++k) {
+          const std::size_t index = static_cast<std::size_t>(j) * blocks_per_row_ + k;
+          if (!ready_[index].load(std::memory_order_acquire)) wanted.push_back(index);  // usually none
+        }
     }
+    if (wanted.empty()) return;
     std::sort(wanted.begin(), wanted.end());
     wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<int> missing;
-    for (int j : wanted)
-      if (rows_[j].empty()) missing.push_back(j);
+    std::vector<std::size_t> missing;
+    for (std::size_t index : wanted)
+      if (blocks_[index].empty()) missing.push_back(index);
     if (missing.empty()) return;
-    // Rows are independent (the exact ground is const and thread-safe): one thread per core,
-    // each taking every k-th missing row.
-    const std::size_t workers =
-        std::min<std::size_t>(missing.size(), std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::vector<Complex>> built(missing.size());
-    const auto work = [&](std::size_t first) {
-      std::vector<Real> w(betas_.size());
-      for (std::size_t k = first; k < missing.size(); k += workers) {
-        std::fill(w.begin(), w.end(), omegas_[missing[k]]);
-        built[k].resize(betas_.size());
-        exact_->stiffness(betas_.data(), w.data(), betas_.size(), built[k].data());
-      }
+    std::vector<std::size_t> new_rows;  // rows whose kappa-table is needed and not kept
+    for (std::size_t index : missing) {
+      const std::size_t j = index / blocks_per_row_;
+      if (!integrals_[j] && (new_rows.empty() || new_rows.back() != j)) new_rows.push_back(j);
+    }
+    // Independent work (the exact ground is const and thread-safe): one thread per core, each
+    // taking every k-th item; first the kappa-tables of new rows, then the blocks.
+    const auto in_parallel = [](std::size_t count, const auto& task) {
+      const std::size_t workers = std::min<std::size_t>(count, std::max(1u, std::thread::hardware_concurrency()));
+      const auto work = [&](std::size_t first) {
+        for (std::size_t k = first; k < count; k += workers) task(k);
+      };
+      std::vector<std::thread> threads;
+      for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(work, t);
+      work(0);
+      for (auto& thread : threads) thread.join();
     };
-    std::vector<std::thread> threads;
-    for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(work, t);
-    work(0);
-    for (auto& thread : threads) thread.join();
-    for (std::size_t k = 0; k < missing.size(); ++k) rows_[missing[k]] = std::move(built[k]);
+    in_parallel(new_rows.size(), [&](std::size_t r) {
+      integrals_[new_rows[r]] = std::make_unique<StripLoadIntegrals>(exact_->integrals(omegas_[new_rows[r]]));
+    });
+    std::vector<std::vector<Complex>> built(missing.size());
+    in_parallel(missing.size(), [&](std::size_t q) {
+      const std::size_t j = missing[q] / blocks_per_row_, first = (missing[q] % blocks_per_row_) * block;
+      const std::size_t last = std::min(first + block, betas_.size());
+      const StripLoadIntegrals& integrals = *integrals_[j];
+      built[q].resize(last - first);
+      for (std::size_t m = first; m < last; ++m) built[q][m - first] = integrals.stiffness(betas_[m]);
+    });
+    for (std::size_t q = 0; q < missing.size(); ++q) {
+      blocks_[missing[q]] = std::move(built[q]);
+      ready_[missing[q]].store(true, std::memory_order_release);  // after the data: readers check it first
+    }
+    // A row complete: its kappa-table is no longer needed.
+    for (std::size_t index : missing) {
+      const std::size_t j = index / blocks_per_row_;
+      if (!integrals_[j]) continue;
+      bool complete = true;
+      for (std::size_t k = 0; k < blocks_per_row_ && complete; ++k) complete = !blocks_[j * blocks_per_row_ + k].empty();
+      if (complete) integrals_[j].reset();
+    }
   }
 
   /// First node of the 4-point stencil around fractional index u on nodes 0..count-1.
@@ -206,7 +252,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     weights[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
   }
 
-  /// Bicubic interpolation in (ln beta, ln |omega|); rows must exist. beta >= 0.
+  /// Bicubic interpolation in (ln beta, ln |omega|); its blocks must exist. beta >= 0.
   Complex interpolate(Real beta, Real omega) const {
     const Real u = std::log(beta / beta_min_) / log_beta_ratio_;
     const Real v = std::log(std::abs(omega) / omega_min_) / log_omega_ratio_;
@@ -217,9 +263,12 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     lagrange_weights(v - (j0 + 1), ww);
     Complex sum = 0.0;
     for (int a = 0; a < 4; ++a) {
-      const std::vector<Complex>& row = rows_[j0 + a];
+      const std::size_t row = static_cast<std::size_t>(j0 + a) * blocks_per_row_;
       Complex along = 0.0;
-      for (int c = 0; c < 4; ++c) along += wb[c] * row[m0 + c];
+      for (int c = 0; c < 4; ++c) {
+        const std::size_t m = static_cast<std::size_t>(m0 + c);
+        along += wb[c] * blocks_[row + m / block][m % block];
+      }
       sum += ww[a] * along;
     }
     return omega < 0.0 ? std::conj(sum) : sum;
@@ -228,7 +277,10 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   std::shared_ptr<const LayeredGroundUnderTrack> exact_;
   Real log_beta_ratio_ = 0.0, log_omega_ratio_ = 0.0, beta_min_, beta_max_, omega_min_, omega_max_;
   std::vector<Real> betas_, omegas_;
-  mutable std::vector<std::vector<Complex>> rows_;
+  std::size_t blocks_per_row_ = 0;
+  mutable std::vector<std::vector<Complex>> blocks_;                     // row j, block k at j * blocks_per_row_ + k
+  std::unique_ptr<std::atomic<bool>[]> ready_;                            // block built (read without the lock)
+  mutable std::vector<std::unique_ptr<StripLoadIntegrals>> integrals_;  // kappa-tables of incomplete rows
   mutable std::mutex mutex_;
 };
 
