@@ -1,5 +1,6 @@
 // Bindings of the integrals across the track width and of the grounds under a track: thin,
 // keyword arguments, GIL released around the C++ work, numpy arrays in and out.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <typeinfo>
@@ -95,6 +96,37 @@ void register_strip_load(py::module_& m) {
       .def_property_readonly("wavenumber_nodes", &TabulatedGroundUnderTrack::wavenumber_nodes)
       .def_property_readonly("frequency_nodes", &TabulatedGroundUnderTrack::frequency_nodes)
       .def_property_readonly("nodes_built", &TabulatedGroundUnderTrack::nodes_built)
+      .def_property_readonly("block_count", &TabulatedGroundUnderTrack::block_count)
+      .def_property_readonly_static("block_size", [](py::object) { return TabulatedGroundUnderTrack::block; })
+      .def(
+          "built_blocks",
+          [](const TabulatedGroundUnderTrack& g) {
+            auto [index, values] = g.built_blocks();
+            const auto n = static_cast<py::ssize_t>(index.size());
+            const auto width = static_cast<py::ssize_t>(TabulatedGroundUnderTrack::block);
+            py::array_t<std::int64_t> i(n);
+            py::array_t<Complex> v({n, width});
+            std::copy(index.begin(), index.end(), i.mutable_data());
+            std::copy(values.begin(), values.end(), v.mutable_data());
+            return py::make_tuple(i, v);
+          },
+          "(block indices (n,), values (n, block_size)) of the nodes built so far, for saving")
+      .def(
+          "load_blocks",
+          [](TabulatedGroundUnderTrack& g, const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& index,
+             const py::array_t<Complex, py::array::c_style | py::array::forcecast>& values) {
+            const auto width = static_cast<py::ssize_t>(TabulatedGroundUnderTrack::block);
+            if (index.ndim() != 1 || values.ndim() != 2 || values.shape(0) != index.shape(0) || values.shape(1) != width)
+              throw std::invalid_argument("load_blocks needs indices (n,) and values (n, block_size)");
+            std::vector<std::size_t> i(static_cast<std::size_t>(index.shape(0)));
+            for (std::size_t q = 0; q < i.size(); ++q) {
+              if (index.data()[q] < 0) throw std::invalid_argument("block indices must be >= 0");
+              i[q] = static_cast<std::size_t>(index.data()[q]);
+            }
+            py::gil_scoped_release release;
+            g.load_blocks(i.data(), i.size(), values.data());
+          },
+          py::arg("index"), py::arg("values"), "blocks saved by built_blocks() (same ground, width, tolerance, grids)")
       .def(
           "interpolation_error",
           [](const TabulatedGroundUnderTrack& g, Real omega_low, Real omega_high, std::size_t probes) {

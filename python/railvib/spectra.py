@@ -52,6 +52,7 @@ from typing import Optional
 
 import numpy as np
 
+from . import ground_table_cache
 from ._validation import finite_array, finite_number
 from .conventions import REFERENCE_VELOCITY, TWO_PI
 from .layered_ground import LayeredGround
@@ -364,6 +365,7 @@ def predict(model, speed, distances, roughness, *, bands=None, passby_time=None,
                                        minimum_inclusive=False))
     frequency, dynamic, quasi, timing = _spectra(model, c, y, roughness, bands, settings,
                                                  _slowest_wave_speed(ground))
+    ground_table_cache.save()  # the k_G nodes this prediction added, for the next run
     total = dynamic + quasi
     energies = [_band_energy(frequency, part, bands) for part in (total, quasi, dynamic)]
     levels = [decibels(e / time, v0) for e in energies]

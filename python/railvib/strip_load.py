@@ -191,10 +191,15 @@ def _shared_table(ground, half_width, tolerance, wavenumber_ratio, omega_ratio):
     """One table per (ground, half-width, grid): k_G depends on nothing else (not on the track,
     the speed or the load frequency), so every TrackGround on the same ground and contact width
     shares the nodes already built. The table is thread-safe; a LayeredGround is frozen and
-    hashable by value."""
+    hashable by value. Nodes saved by an earlier run are loaded from the disk cache
+    (:mod:`railvib.ground_table_cache`)."""
+    from . import ground_table_cache
     exact = _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=half_width, tolerance=tolerance)
-    return _core.TabulatedGroundUnderTrack(exact=exact, wavenumber_ratio=wavenumber_ratio, omega_ratio=omega_ratio,
-                                           **TABLE_RANGE)
+    table = _core.TabulatedGroundUnderTrack(exact=exact, wavenumber_ratio=wavenumber_ratio, omega_ratio=omega_ratio,
+                                            **TABLE_RANGE)
+    ground_table_cache.attach(table, ground_table_cache.key(ground, half_width, tolerance, wavenumber_ratio,
+                                                            omega_ratio, TABLE_RANGE))
+    return table
 
 
 # The (beta, omega) range of the moving-load table: wavenumbers from 1e-3 rad/m (below it the

@@ -45,6 +45,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "railvib/ground/ground_under_track.hpp"
@@ -101,6 +102,46 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     std::size_t count = 0;
     for (const auto& b : blocks_) count += b.size();
     return count;
+  }
+
+  /// Number of blocks (rows x blocks per row); block index = row * blocks_per_row + k.
+  std::size_t block_count() const { return blocks_.size(); }
+
+  /// @brief The blocks built so far, for saving: their indices and `block` values each (the
+  /// last block of a row, shorter, padded with zeros).
+  std::pair<std::vector<std::size_t>, std::vector<Complex>> built_blocks() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::pair<std::vector<std::size_t>, std::vector<Complex>> out;
+    for (std::size_t index = 0; index < blocks_.size(); ++index) {
+      if (!ready_[index].load(std::memory_order_acquire)) continue;
+      out.first.push_back(index);
+      out.second.insert(out.second.end(), blocks_[index].begin(), blocks_[index].end());
+      out.second.resize(out.first.size() * block, Complex(0.0));
+    }
+    return out;
+  }
+
+  /// @brief Blocks saved by built_blocks() of a table with the same ground, half-width,
+  /// tolerance and grids (the caller's responsibility: railvib.ground_table_cache keys files
+  /// by all of them); blocks already built are kept. values: `block` per index.
+  /// @throws std::invalid_argument for an index out of range or a non-finite value
+  void load_blocks(const std::size_t* index, std::size_t n, const Complex* values) {
+    for (std::size_t q = 0; q < n; ++q) {
+      if (index[q] >= blocks_.size())
+        throw std::invalid_argument("block index " + std::to_string(index[q]) + " out of range (" +
+                                    std::to_string(blocks_.size()) + " blocks)");
+      for (std::size_t m = 0; m < block; ++m)
+        if (!std::isfinite(values[q * block + m].real()) || !std::isfinite(values[q * block + m].imag()))
+          throw std::invalid_argument("block values must be finite");
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::size_t i = index[q];
+      if (ready_[i].load(std::memory_order_acquire)) continue;
+      const std::size_t first = (i % blocks_per_row_) * block, last = std::min(first + block, betas_.size());
+      blocks_[i].assign(values + q * block, values + q * block + (last - first));
+      ready_[i].store(true, std::memory_order_release);
+    }
   }
 
   /// k_G(beta, omega) [N/m^2] for n pairs.

@@ -1,0 +1,122 @@
+"""The k_G tables of moving loads kept on disk between runs.
+
+A tabulated ground (:func:`railvib.ground_under_track` with ``tabulated=True``) builds its
+nodes, each an integral across the track width, where moving-load lines first read them: a
+few seconds of a first Mk 3 prediction, the same for every run on the same ground. The nodes
+depend only on the ground, the contact half-width, the tolerance, the grids and the engine,
+so they are saved to ``<cache>/kG-<key>.npz`` and loaded when the same table is made again
+(another ``railvib run``, ``railvib paper``, a script): k_G is then not recomputed.
+
+The key is a SHA-256 of all that defines the nodes: the ground (its exact repr: every layer's
+parameters), the half-width, the tolerance, the grid ratios and range, the block size, the
+railvib version and a hash of the compiled engine (a rebuilt engine starts afresh). A file
+that does not match its key, or cannot be read, is ignored with a warning and replaced.
+
+Where: ``$RAILVIB_CACHE_DIR``, else ``$XDG_CACHE_HOME/railvib``, else ``~/.cache/railvib``;
+``RAILVIB_CACHE_DIR=off`` (or empty) disables the cache. Saving happens after each prediction
+and at exit, only if nodes were added; files are written to a temporary name and renamed, so
+concurrent runs never read half a file (the last writer's file wins; it holds what it read).
+"""
+
+from __future__ import annotations
+
+import atexit
+import functools
+import hashlib
+import os
+import warnings
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
+from . import _core
+
+#: Tables registered in this process: key -> [table, nodes when last loaded or saved]; the
+#: oldest is saved and let go beyond MAX_TABLES (as railvib.strip_load keeps 8 in memory).
+_TABLES: dict = {}
+MAX_TABLES = 8
+
+
+def directory() -> Optional[Path]:
+    """The cache folder, or None if disabled (``RAILVIB_CACHE_DIR=off`` or empty)."""
+    value = os.environ.get("RAILVIB_CACHE_DIR")
+    if value is not None:
+        return None if value.strip().lower() in ("", "off", "0", "none") else Path(value).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "railvib"
+
+
+@functools.lru_cache(maxsize=1)
+def _engine_fingerprint() -> str:
+    digest = hashlib.sha256()
+    with open(_core.__file__, "rb") as handle:
+        for chunk in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(chunk)
+    return digest.hexdigest()[:16]
+
+
+def key(ground, half_width: float, tolerance: float, wavenumber_ratio: float, omega_ratio: float,
+        grid_range: dict) -> str:
+    """The file key of a table: everything its nodes depend on."""
+    from . import __version__
+    parts = (repr(ground), repr(float(half_width)), repr(float(tolerance)), repr(float(wavenumber_ratio)),
+             repr(float(omega_ratio)), repr(sorted((k, float(v)) for k, v in grid_range.items())),
+             repr(_core.TabulatedGroundUnderTrack.block_size), __version__, _engine_fingerprint())
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
+
+
+def _path(name: str) -> Optional[Path]:
+    folder = directory()
+    return None if folder is None else folder / f"kG-{name}.npz"
+
+
+def _read(table, name: str, path: Path) -> None:
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if str(data["key"]) != name or int(data["blocks"]) != table.block_count:
+                raise ValueError("the file's key or table size does not match")
+            table.load_blocks(index=data["index"], values=data["values"])
+    except Exception as error:  # a corrupt or foreign file must never stop a prediction
+        warnings.warn(f"railvib: ignoring the k_G cache file {path} ({error}); it will be rewritten",
+                      RuntimeWarning, stacklevel=3)
+
+
+def attach(table, name: str) -> None:
+    """Load the saved nodes of table ``name`` (if any) and register it for saving."""
+    path = _path(name)
+    if path is not None and path.is_file():
+        _read(table, name, path)
+    _TABLES[name] = [table, table.nodes_built]
+    while len(_TABLES) > MAX_TABLES:
+        oldest = next(iter(_TABLES))
+        save(oldest)
+        del _TABLES[oldest]
+
+
+def save(name: Optional[str] = None) -> None:
+    """Save the registered tables (or the one ``name``) that gained nodes since last loaded or
+    saved. Never raises: a cache that cannot be written costs time, not results."""
+    for table_name, entry in list(_TABLES.items()):
+        if name is not None and table_name != name:
+            continue
+        table, saved = entry
+        nodes = table.nodes_built
+        path = _path(table_name)
+        if path is None or nodes == saved:
+            continue
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            if path.is_file():  # keep what another run added meanwhile
+                _read(table, table_name, path)
+            index, values = table.built_blocks()
+            temporary = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npz")
+            np.savez(temporary, key=np.array(table_name), blocks=np.array(table.block_count), index=index,
+                     values=values)
+            os.replace(temporary, path)
+            entry[1] = table.nodes_built
+        except OSError as error:
+            warnings.warn(f"railvib: could not save the k_G cache {path} ({error})", RuntimeWarning, stacklevel=2)
+
+
+atexit.register(save)

@@ -1,0 +1,88 @@
+"""The k_G tables kept on disk between runs (railvib.ground_table_cache)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import railvib as rv
+from railvib import ground_table_cache as cache
+from railvib import strip_load
+
+BETA = np.array([0.8, 0.8001, 2.5])
+OMEGA = 2 * np.pi * np.array([20.0, 20.01, 31.0])
+
+
+def _fresh_table(ground, half_width):
+    """A new table object (not the in-memory shared one), attached to the cache as railvib does."""
+    return strip_load._shared_table.__wrapped__(ground, half_width, 1e-5, 1.025, 1.0 + 0.1 / 12)
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch):
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(tmp_path))
+    return tmp_path
+
+
+def test_saved_nodes_are_loaded_by_the_next_table_unchanged(folder):
+    ground = rv.presets.ground("sheng2004")
+    first = _fresh_table(ground, 1.05)
+    k_first = first.stiffness(beta=BETA, omega=OMEGA)
+    built = first.nodes_built
+    assert built > 0
+    cache.save()
+    name = cache.key(ground, 1.05, 1e-5, 1.025, 1.0 + 0.1 / 12, strip_load.TABLE_RANGE)
+    assert (folder / f"kG-{name}.npz").is_file()
+    second = _fresh_table(ground, 1.05)
+    assert second.nodes_built == built            # loaded, nothing computed
+    # the same nodes give bit-identical interpolated values
+    assert np.array_equal(second.stiffness(beta=BETA, omega=OMEGA), k_first)
+    assert second.nodes_built == built
+
+
+def test_the_key_holds_everything_the_nodes_depend_on():
+    ground = rv.presets.ground("sheng2004")
+    other = rv.LayeredGround(layers=ground.layers, halfspace=rv.HalfSpace(
+        young_modulus=ground.halfspace.young_modulus * 1.001, poisson_ratio=ground.halfspace.poisson_ratio,
+        density=ground.halfspace.density, loss_factor=ground.halfspace.loss_factor))
+    args = (1.35, 1e-5, 1.025, 1.0 + 0.1 / 12, strip_load.TABLE_RANGE)
+    reference = cache.key(ground, *args)
+    assert cache.key(ground, *args) == reference
+    assert cache.key(other, *args) != reference
+    assert cache.key(ground, 1.3, *args[1:]) != reference
+    assert cache.key(ground, 1.35, 1e-4, *args[2:]) != reference
+    assert cache.key(ground, *args[:4], dict(strip_load.TABLE_RANGE, wavenumber_max=50.0)) != reference
+
+
+def test_a_corrupt_file_is_ignored_with_a_warning_and_replaced(folder):
+    ground = rv.presets.ground("sheng2004")
+    name = cache.key(ground, 1.07, 1e-5, 1.025, 1.0 + 0.1 / 12, strip_load.TABLE_RANGE)
+    (folder / f"kG-{name}.npz").write_bytes(b"not a numpy file")
+    with pytest.warns(RuntimeWarning, match="ignoring the k_G cache file"):
+        table = _fresh_table(ground, 1.07)
+    assert table.nodes_built == 0
+    k = table.stiffness(beta=BETA, omega=OMEGA)
+    assert np.all(np.isfinite(k))
+    with pytest.warns(RuntimeWarning, match="ignoring the k_G cache file"):
+        cache.save()                                # reads the bad file once more, then replaces it
+    assert _fresh_table(ground, 1.07).nodes_built == table.nodes_built
+
+
+def test_blocks_from_elsewhere_are_rejected_by_the_engine():
+    table = _fresh_table(rv.presets.ground("sheng2004"), 1.09)
+    width = table.block_size
+    with pytest.raises(ValueError, match="out of range"):
+        table.load_blocks(index=np.array([table.block_count]), values=np.zeros((1, width), complex))
+    with pytest.raises(ValueError, match="finite"):
+        table.load_blocks(index=np.array([0]), values=np.full((1, width), np.nan, complex))
+    with pytest.raises(ValueError, match="block_size"):
+        table.load_blocks(index=np.array([0]), values=np.zeros((1, width + 1), complex))
+
+
+def test_disabled_cache_writes_nothing(tmp_path, monkeypatch):
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", "off")
+    assert cache.directory() is None
+    table = _fresh_table(rv.presets.ground("sheng2004"), 1.11)
+    table.stiffness(beta=BETA, omega=OMEGA)
+    cache.save()
+    assert not any(tmp_path.iterdir())
