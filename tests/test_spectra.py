@@ -135,6 +135,13 @@ def test_prediction_levels_and_their_conventions():
                   frequencies_per_band=2, quadrature_points=24, force_points_per_decade=10,
                   passby_time=2 * p.passby_time)
     np.testing.assert_allclose(q.level_total, p.level_total - 10 * np.log10(2), atol=1e-9)
+    # threads share out independent frequencies: the same numbers, bit for bit
+    r = m.predict(speed=30.0, distances=[5.0, 20.0], roughness=rough, bands=rv.ThirdOctaveBands(4.0, 16.0),
+                  frequencies_per_band=2, quadrature_points=24, force_points_per_decade=10, threads=2)
+    s = m.predict(speed=30.0, distances=[5.0, 20.0], roughness=rough, bands=rv.ThirdOctaveBands(4.0, 16.0),
+                  frequencies_per_band=2, quadrature_points=24, force_points_per_decade=10, threads=1)
+    assert np.array_equal(r.displacement_total, p.displacement_total)
+    assert np.array_equal(s.displacement_total, p.displacement_total)
 
 
 @pytest.mark.parametrize("kwargs,needle", [
@@ -145,6 +152,7 @@ def test_prediction_levels_and_their_conventions():
     (dict(distances=[-5.0]), "distances"),
     (dict(distances=[np.inf]), "distances"),
     (dict(distances=[]), "distances"),
+    (dict(threads=0), "threads"),
     (dict(bands=rv.ThirdOctaveBands(0.5, 10.0)), "bands"),
     (dict(bands=rv.ThirdOctaveBands(100.0, 400.0)), "bands"),
     (dict(bands=[3.0, 7.0]), "bands"),

@@ -125,10 +125,11 @@ class TrainModel:
         values = np.where((f < 0)[:, None], np.conj(values), values)
         return values[:, self._distance_index]
 
-    def _unique_rail_receptances(self, positive_frequency, speed) -> np.ndarray:
-        """w_R(f, c, a_j - a_k) at the distinct distances, (n_frequency, n_distances)."""
+    def _unique_rail_receptances(self, positive_frequency, speed, threads: int = 1) -> np.ndarray:
+        """w_R(f, c, a_j - a_k) at the distinct distances, (n_frequency, n_distances);
+        threads: frequencies computed in parallel (the grounds' engines allow it)."""
         values = self.track_ground.rail_receptance(positive_frequency, speed, self._distances,
-                                                   tolerance=self.tolerance)
+                                                   tolerance=self.tolerance, threads=threads)
         return np.asarray(values).reshape(positive_frequency.size, self._distances.size)
 
     def _coupling_matrix(self, frequency, rail_matrix) -> np.ndarray:

@@ -33,10 +33,14 @@ How the integral is evaluated (all choices automatic, each checked by refinement
 2. Quadrature in beta* per observation frequency (dn = d beta* / 2 pi): midpoint cells of
    width ``k_s / quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the
    slowest Rayleigh speed of the ground: every propagating wave lies inside, and the damped
-   Rayleigh peaks, of relative width ~ eta/2, get >= 3 cells) and cells of width
-   ``min(4 k_s / quadrature_points, 0.25 / y_max)`` out to ``2 k_s + 8 / y_min``, beyond which
-   |U|^2 has decayed like exp(-2 |beta*| y) by more than e^-16. Nodes where P_z = 0 (outside
-   the roughness range) are dropped, so Omega = 0 is never a node.
+   Rayleigh peaks, of relative width ~ eta/2, get >= 3 cells) and, beyond, cells of width
+   ``min(4 k_s / quadrature_points, 0.25 / y)`` out to ``2 k_s + 8 / y_min``, beyond which
+   |U|^2 has decayed like exp(-2 |beta*| y) by more than e^-16. In that evanescent region
+   the width follows the farthest receiver that still counts: at d = |beta*| - 2 k_s the
+   receivers with y > 8/d are down by more than e^-16, so y = min(y_max, 8/d) (the 0.25/y
+   cells make 2 y width <= 0.5, a midpoint error ~1 % of a cell of exp(-2 y beta*), checked
+   by refinement). Nodes where P_z = 0 (outside the roughness range) are dropped, so
+   Omega = 0 is never a node.
 3. Observation frequencies: the smooth ground and force factors
    ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` are computed at
    ``frequencies_per_band`` log-spaced points per band and interpolated (log D_ll and the
@@ -47,6 +51,8 @@ How the integral is evaluated (all choices automatic, each checked by refinement
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Optional
 
@@ -172,14 +178,26 @@ def _cells(lower: float, upper: float, width: float):
     return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
 
 
+def _graded_cells(lower: float, upper: float, width_at):
+    """Midpoints and widths of consecutive cells on [lower, upper], each as wide as
+    ``width_at(d)`` at its start d (distance from lower); the last one ends at upper."""
+    edges = [lower]
+    while edges[-1] < upper:
+        edges.append(edges[-1] + width_at(edges[-1] - lower))
+    edges = np.array(edges)
+    edges[-1] = upper
+    if edges.size > 2 and edges[-1] - edges[-2] < 0.5 * (edges[-2] - edges[-3]):
+        edges = np.delete(edges, -2)  # no sliver at the end
+    return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+
+
 def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, points: int):
     """beta* quadrature nodes and weights [rad/m] for one observation frequency (docstring 2)."""
     k_s = omega / slow
     inner, outer = 2.0 * k_s, 2.0 * k_s + DECAY / y_min
     fine = k_s / points
-    coarse = min(4.0 * fine, 0.25 / y_max)
     mid, w_mid = _cells(-inner, inner, fine)
-    right, w_right = _cells(inner, outer, coarse)
+    right, w_right = _graded_cells(inner, outer, lambda d: min(4.0 * fine, 0.25 / min(y_max, DECAY / max(d, 1e-300))))
     nodes = np.concatenate([-right[::-1], mid, right])
     weights = np.concatenate([w_right[::-1], w_mid, w_right])
     return nodes, weights
@@ -191,6 +209,7 @@ class _Settings:
     quadrature_points: int
     force_points_per_decade: int
     ground_tolerance: float
+    threads: int = 1
 
 
 def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpectrum, bands: ThirdOctaveBands,
@@ -237,22 +256,31 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         f_hi = np.abs(all_omega).max() / TWO_PI
         count = max(2, int(np.ceil(np.log10(f_hi / f_lo) * settings.force_points_per_decade)) + 1)
         table_frequency = np.geomspace(f_lo, f_hi, count) if f_hi > f_lo else np.array([f_lo, f_lo * 1.0001])
-        table = model._unique_rail_receptances(table_frequency, c)
+        table = model._unique_rail_receptances(table_frequency, c, threads=settings.threads)
     timing["rail_receptances"] = time.perf_counter() - t0
     timing["rail_receptance_frequencies"] = int(table_frequency.size) if all_omega.size else 0
 
-    # 3. per coarse frequency: ground at omega for all nodes, forces, D_lm and quasi-static
-    t_ground = t_force = t_sum = 0.0
+    # 3. per coarse frequency: the ground at omega for all nodes and the quasi-static beta*
+    # (independent frequencies: threads, the engine releases the GIL), then forces and D_lm
+    t0 = time.perf_counter()
+
+    def ground(i):
+        betas = np.concatenate([node_sets[i][0], [-TWO_PI * coarse[i] / c]])
+        transfer, H = tg.ground_transfer(betas, y, coarse[i], tolerance=settings.ground_tolerance)
+        return transfer[:, None] * H                   # U (n_nodes + 1, n_y) [m^2/N]
+
+    if settings.threads > 1:
+        with ThreadPoolExecutor(max_workers=settings.threads) as pool:
+            transfers = list(pool.map(ground, range(coarse.size)))
+    else:
+        transfers = [ground(i) for i in range(coarse.size)]
+    t_ground = time.perf_counter() - t0
+    t_force = t_sum = 0.0
     n_axles = positions.size
     D = np.zeros((coarse.size, y.size, n_axles, n_axles), dtype=complex)
     g_qs = np.zeros((coarse.size, y.size))
     for i, (f, (beta_star, weight, big_omega)) in enumerate(zip(coarse, node_sets)):
-        omega = TWO_PI * f
-        t0 = time.perf_counter()
-        betas = np.concatenate([beta_star, [-omega / c]])
-        transfer, H = tg.ground_transfer(betas, y, f, tolerance=settings.ground_tolerance)
-        U = transfer[:, None] * H                      # (n_nodes + 1, n_y) [m^2/N]
-        t_ground += time.perf_counter() - t0
+        U = transfers[i]
         g_qs[i] = np.abs(U[-1]) ** 2 / c ** 2
         if beta_star.size == 0:
             continue
@@ -300,6 +328,14 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     return fine, dynamic.clip(min=0.0), quasi, timing
 
 
+def available_cores() -> int:
+    """Cores this process may run on (its CPU affinity), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
 def _check_bands(bands) -> ThirdOctaveBands:
     if bands is None:
         bands = ThirdOctaveBands(*FREQUENCY_RANGE)
@@ -323,7 +359,8 @@ def _positive_integer(name, value) -> int:
 def predict(model, speed, distances, roughness, *, bands=None, passby_time=None,
             reference_velocity: float = REFERENCE_VELOCITY, frequencies_per_band: int = FREQUENCIES_PER_BAND,
             quadrature_points: int = QUADRATURE_POINTS, force_points_per_decade: int = FORCE_POINTS_PER_DECADE,
-            ground_tolerance: float = GROUND_TOLERANCE, return_timing: bool = False):
+            ground_tolerance: float = GROUND_TOLERANCE, threads: Optional[int] = None,
+            return_timing: bool = False):
     """Vertical ground vibration at fixed points beside the track for one passby (paper Eq. 24-35).
 
     model: :class:`railvib.TrainModel` on a :class:`railvib.LayeredGround`. speed c [m/s] > 0.
@@ -332,8 +369,9 @@ def predict(model, speed, distances, roughness, *, bands=None, passby_time=None,
     bands: ThirdOctaveBands or consecutive centres within 1-250 Hz (1-250 Hz by default).
     passby_time T [s] > 0: train length / speed by default. reference_velocity v0 [m/s].
     frequencies_per_band, quadrature_points, force_points_per_decade, ground_tolerance: the
-    discretisation (module docstring). Returns a :class:`Prediction` (and a dict of timings
-    [s] with ``return_timing=True``).
+    discretisation (module docstring). threads: cores for the rail receptances and the ground
+    (independent frequencies; the results do not depend on it), all available by default.
+    Returns a :class:`Prediction` (and a dict of timings [s] with ``return_timing=True``).
     """
     from .coupling import TrainModel
     if not isinstance(model, TrainModel):
@@ -362,7 +400,8 @@ def predict(model, speed, distances, roughness, *, bands=None, passby_time=None,
                          _positive_integer("quadrature_points", quadrature_points),
                          _positive_integer("force_points_per_decade", force_points_per_decade),
                          finite_number("ground_tolerance", ground_tolerance, minimum=0.0, maximum=0.1,
-                                       minimum_inclusive=False))
+                                       minimum_inclusive=False),
+                         available_cores() if threads is None else _positive_integer("threads", threads))
     frequency, dynamic, quasi, timing = _spectra(model, c, y, roughness, bands, settings,
                                                  _slowest_wave_speed(ground))
     ground_table_cache.save()  # the k_G nodes this prediction added, for the next run
@@ -377,5 +416,5 @@ def predict(model, speed, distances, roughness, *, bands=None, passby_time=None,
                         frequency=frequency, displacement_total=total, displacement_quasistatic=quasi,
                         displacement_dynamic=dynamic, speed=c, distances=y, roughness=roughness,
                         train=model.train, track=model.track_ground.track, ground=ground,
-                        settings=dict(settings.__dict__))
+                        settings={k: v for k, v in settings.__dict__.items() if k != "threads"})
     return (result, timing) if return_timing else result

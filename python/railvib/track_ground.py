@@ -224,8 +224,8 @@ class TrackGround:
         available as ``ground_under_track(..., tabulated=True).interpolation_error``). tolerance:
         target error relative to the largest |w| (including the one under the load); grid: a
         :class:`WavenumberGrid` to use instead of the automatic one; threads: load frequencies
-        computed in parallel (the ground's engine must allow concurrent calls; the Winkler bed
-        does).
+        computed in parallel (every ground's engine allows concurrent calls: the Winkler bed,
+        the exact layered ground and its table).
         """
         freq, speed = self._load(frequency, speed)
         xi = finite_array("x [m]", x)
