@@ -177,3 +177,17 @@ def test_winkler_ground_and_pointlike_train_are_refused():
                            rv.TrackGround(rv.presets.track("sheng2004_lighter"), rv.presets.ground("sheng2004")))
     with pytest.raises(ValueError, match="passby_time"):
         single.predict(speed=30.0, distances=[5.0], roughness=rough)
+
+
+def test_beta_star_quadrature_converges_on_the_layered_ground():
+    # The band where the default rule was weakest (40 Hz at 20 m: a guided-wave peak near
+    # beta* = 0 with ~4 nodes across its half-power width). Two Gauss points per cell: the
+    # default 48 points sit within 0.06 dB of 192 (measured 0.058 over 1-100 Hz against a
+    # 384-point reference); midpoints were 0.21 dB off. 0.1 dB is the converged-to claim.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004")))
+    kw = dict(speed=60.0, distances=[20.0], roughness=rv.roughness.preset("combined_default"),
+              bands=rv.ThirdOctaveBands(31.5, 50.0))
+    default = m.predict(**kw)
+    refined = m.predict(quadrature_points=4 * sp.QUADRATURE_POINTS, **kw)
+    assert np.abs(default.level_total - refined.level_total).max() < 0.1

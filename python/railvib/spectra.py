@@ -30,17 +30,20 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    the distinct axle distances interpolated from ONE table on a logarithmic grid of positive
    excitation frequencies (``force_points_per_decade``; negative Omega by conjugation). That
    table is the only call on the moving-load engine.
-2. Quadrature in beta* per observation frequency (dn = d beta* / 2 pi): midpoint cells of
-   width ``k_s / quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the
-   slowest Rayleigh speed of the ground: every propagating wave lies inside, and the damped
-   Rayleigh peaks, of relative width ~ eta/2, get >= 3 cells) and, beyond, cells of width
-   ``min(4 k_s / quadrature_points, 0.25 / y)`` out to ``2 k_s + 8 / y_min``, beyond which
-   |U|^2 has decayed like exp(-2 |beta*| y) by more than e^-16. In that evanescent region
-   the width follows the farthest receiver that still counts: at d = |beta*| - 2 k_s the
-   receivers with y > 8/d are down by more than e^-16, so y = min(y_max, 8/d) (the 0.25/y
-   cells make 2 y width <= 0.5, a midpoint error ~1 % of a cell of exp(-2 y beta*), checked
-   by refinement). Nodes where P_z = 0 (outside the roughness range) are dropped, so
-   Omega = 0 is never a node.
+2. Quadrature in beta* per observation frequency (dn = d beta* / 2 pi): the two-point
+   Gauss-Legendre rule on cells, so that the node spacing is about ``k_s /
+   quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the slowest
+   Rayleigh speed of the ground: every propagating wave lies inside, and the damped Rayleigh
+   peaks, of relative width ~ eta/2, get >= 3 nodes) and, beyond, about ``min(4 k_s /
+   quadrature_points, 0.25 / y)`` out to ``2 k_s + 8 / y_min``, beyond which |U|^2 has
+   decayed like exp(-2 |beta*| y) by more than e^-16. In that evanescent region the spacing
+   follows the farthest receiver that still counts: at d = |beta*| - 2 k_s the receivers
+   with y > 8/d are down by more than e^-16, so y = min(y_max, 8/d). Two Gauss points per
+   cell (fourth order) rather than midpoints (second) for the same number of nodes: for a
+   Mk 3 at 60 m/s at 5-20 m the levels at 48 points are within 0.06 dB of a 384-point
+   reference, where midpoints were 0.21 dB off (40 Hz, 20 m: a guided-wave peak near
+   beta* = 0 with ~4 nodes across its half-power width). Nodes where P_z = 0 (outside the
+   roughness range) are dropped, so Omega = 0 is never a node.
 3. Observation frequencies: the smooth ground and force factors
    ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` are computed at
    ``frequencies_per_band`` log-spaced points per band and interpolated (log D_ll and the
@@ -191,13 +194,26 @@ def _graded_cells(lower: float, upper: float, width_at):
     return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
 
 
+#: The two-point Gauss-Legendre rule on [-1, 1]: nodes -+1/sqrt(3), weights 1.
+GAUSS_2 = 1.0 / np.sqrt(3.0)
+
+
+def _gauss_2(centres, widths):
+    """Nodes and weights of the two-point Gauss rule on each cell (centre, width)."""
+    half = 0.5 * widths
+    nodes = np.stack([centres - GAUSS_2 * half, centres + GAUSS_2 * half], axis=1).ravel()
+    return nodes, np.repeat(half, 2)
+
+
 def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, points: int):
-    """beta* quadrature nodes and weights [rad/m] for one observation frequency (docstring 2)."""
+    """beta* quadrature nodes and weights [rad/m] for one observation frequency (docstring 2):
+    two Gauss points per cell, cells twice the node spacing."""
     k_s = omega / slow
     inner, outer = 2.0 * k_s, 2.0 * k_s + DECAY / y_min
-    fine = k_s / points
-    mid, w_mid = _cells(-inner, inner, fine)
-    right, w_right = _graded_cells(inner, outer, lambda d: min(4.0 * fine, 0.25 / min(y_max, DECAY / max(d, 1e-300))))
+    spacing = k_s / points
+    mid, w_mid = _gauss_2(*_cells(-inner, inner, 2.0 * spacing))
+    right, w_right = _gauss_2(*_graded_cells(
+        inner, outer, lambda d: 2.0 * min(4.0 * spacing, 0.25 / min(y_max, DECAY / max(d, 1e-300)))))
     nodes = np.concatenate([-right[::-1], mid, right])
     weights = np.concatenate([w_right[::-1], w_mid, w_right])
     return nodes, weights
