@@ -113,3 +113,18 @@ def test_bad_construction():
         rv.TrainModel([rv.presets.vehicle("mk3")], tg)
     with pytest.raises(ValueError, match="track_ground"):
         rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]), WINKLER)
+
+
+def test_rail_receptance_interpolation_is_cubic_in_log_frequency():
+    # Exact (to rounding) for any cubic in ln f, linear on a 2-point grid, clamped at the ends.
+    from railvib.coupling import _interpolate_in_log_frequency as interpolate
+    grid = np.geomspace(1.0, 100.0, 9)
+    cubic = lambda f: (1 + 2j) * np.log(f) ** 3 - 0.5 * np.log(f) + 3.0
+    values = np.stack([cubic(grid), 2 * cubic(grid)], axis=1)
+    f = np.geomspace(1.0, 100.0, 57)
+    out = interpolate(grid, values, f)
+    np.testing.assert_allclose(out[:, 0], cubic(f), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(out[:, 1], 2 * cubic(f), rtol=1e-12, atol=1e-12)
+    two = interpolate(grid[[0, -1]], values[[0, -1]], np.array([10.0]))
+    np.testing.assert_allclose(two[0], 0.5 * (values[0] + values[-1]))
+    np.testing.assert_allclose(interpolate(grid, values, np.array([0.5, 200.0])), values[[0, -1]])

@@ -85,6 +85,30 @@ def _excitation_frequencies(frequency) -> np.ndarray:
     return f
 
 
+def _interpolate_in_log_frequency(grid_frequency, values, frequency) -> np.ndarray:
+    """values (n_grid, k) on increasing grid_frequency [Hz] > 0 at frequency (n,) [Hz]:
+    4-point Lagrange in ln f through the nodes around each point (linear on a 2- or 3-point
+    grid), clamped to the grid's ends; one set of weights for all k columns.
+
+    Cubic, not linear: the rail receptance between axles far apart turns its phase at up to
+    ~1 rad/Hz (waves behind the load, 5-50 Hz at 60 m/s); at 40 points per decade the linear
+    rule was 16 % off there (relative to the point receptance), the cubic 7 %; the band
+    levels of a Mk 3 (25 and 60 m/s, 5-20 m) came within 0.054 dB (linear) and 0.015 dB
+    (cubic) of 320 points per decade. The band integrals average what is left."""
+    x, grid = np.log(frequency), np.log(grid_frequency)
+    x = np.clip(x, grid[0], grid[-1])
+    order = min(4, grid.size)
+    first = np.clip(np.searchsorted(grid, x) - order // 2, 0, grid.size - order)
+    out = np.zeros((x.size, values.shape[1]), dtype=complex)
+    for a in range(order):
+        weight = np.ones(x.size)
+        for b in range(order):
+            if b != a:
+                weight *= (x - grid[first + b]) / (grid[first + a] - grid[first + b])
+        out += weight[:, None] * values[first + a]
+    return out
+
+
 def _solve(coupling: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """Solve a batch of (M, M) systems against (M,) right-hand sides: (n, M, M), (n, M) -> (n, M)."""
     return np.linalg.solve(coupling, rhs[..., None])[..., 0]
@@ -176,7 +200,7 @@ class TrainModel:
         """Q_l(Omega) = P_l(Omega) exp(-i beta a_l) for a unit harmonic (A = 1), (n, M).
 
         omega: excitation angular frequencies [rad/s], any sign, |omega| inside the table;
-        the rail receptances at the distinct distances are interpolated (linear in log f, real
+        the rail receptances at the distinct distances are interpolated (cubic in log f, real
         and imaginary parts) from ``table_values`` (n_table, n_distances) on the positive
         ``table_frequency`` [Hz]; the train receptance and the phases exp(-i beta (a_l - a_k))
         are exact at every omega. Substituting P = Q exp(i beta a) in Eq. 22 gives
@@ -184,14 +208,7 @@ class TrainModel:
         the train drops out of Q, which leaves it smooth in Omega.
         """
         f = omega / TWO_PI
-        # linear in log f between the two table points around |f| (np.interp's rule, clamped),
-        # with one set of weights for all distances
-        x, grid = np.log(np.abs(f)), np.log(table_frequency)
-        lower = np.clip(np.searchsorted(grid, x) - 1, 0, max(grid.size - 2, 0))
-        upper = np.minimum(lower + 1, grid.size - 1)
-        span = grid[upper] - grid[lower]
-        t = np.clip(np.divide(x - grid[lower], span, out=np.zeros_like(x), where=span > 0), 0.0, 1.0)[:, None]
-        rail = table_values[lower] * (1.0 - t) + table_values[upper] * t
+        rail = _interpolate_in_log_frequency(table_frequency, table_values, np.abs(f))
         rail = np.where((f < 0)[:, None], np.conj(rail), rail)
         coupling, _ = self._coupling_matrix(f, rail[:, self._distance_index])
         # exp(-i beta (a_l - a_k)) = e_l conj(e_k), e_l = exp(-i beta a_l)
