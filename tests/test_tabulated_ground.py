@@ -23,20 +23,46 @@ def lighter_on_table2():
 
 def test_interpolation_error_between_nodes(table):
     # Probes midway between nodes in both directions (the worst place for cubic Lagrange
-    # interpolation). 2e-4 was measured with 40 probes; 1e-3 leaves room for other probes
-    # landing closer to the sharpest guided-mode features.
-    assert table.interpolation_error(2 * np.pi * 1.0, 2 * np.pi * 200.0, 24) <= 1e-3
+    # interpolation), errors of H relative to the largest |H| of each stencil: 1.4e-3 was
+    # measured with 400 probes over 1-200 Hz; 3e-3 is the largest found off the Rayleigh
+    # ridge by a scan of every mid-cell point of 80 rows (the ridge: the next test).
+    assert table.interpolation_error(2 * np.pi * 1.0, 2 * np.pi * 200.0, 400) <= 3e-3
+
+
+def test_interpolation_on_the_rayleigh_ridge_and_what_the_track_sees():
+    # At beta = omega / c_R (c_R = 77.2 m/s, the layer's Rayleigh wave at high frequency) H has
+    # a branch-type peak about eta/2 wide: the cubic rule on nodes 2.5 % apart errs by up to
+    # 2.2 % of the local |H| there (measured, mid-cell points 100-250 Hz). What the track sees
+    # is K_R: within 1.2e-3 of the exact ground's (measured); bounds 3 % and 2e-3.
+    ground = rv.presets.ground("sheng2004")
+    exact = rv.ground_under_track(ground, HALF_WIDTH, tolerance=1e-5)
+    table = rv.ground_under_track(ground, HALF_WIDTH, tabulated=True)
+    engine = rv.TrackGround(rv.presets.track("sheng2004_heavier"), ground)._engine
+    r_b, r_w = 1.025, 1.0 + 0.1 / 12
+    b_min, w_min = rv.strip_load.TABLE_RANGE["wavenumber_min"], rv.strip_load.TABLE_RANGE["omega_min"]
+    for f in (100.0, 160.0, 250.0):
+        omega = w_min * r_w ** (np.floor(np.log(2 * np.pi * f / w_min) / np.log(r_w)) + 0.5)
+        m = np.round(np.log(omega / 77.2 / b_min) / np.log(r_b)) + np.arange(-6, 6)
+        beta = b_min * r_b ** (m + 0.5)
+        w = np.full(beta.size, omega)
+        h_exact = exact.displacement(beta=beta, omega=w, y=0.0)
+        h_table = table.displacement(beta=np.append(beta, 1.0), omega=np.append(w, 1.001 * omega), y=0.0)[:-1]
+        scale = np.abs(h_exact).max()
+        assert np.abs(h_table - h_exact).max() <= 0.03 * scale
+        k_exact = engine.condense_on(beta=beta, omega=w, ground_stiffness=1 / h_exact)[0]
+        k_table = engine.condense_on(beta=beta, omega=w, ground_stiffness=1 / h_table)[0]
+        assert np.abs(k_table / k_exact - 1.0).max() <= 2e-3
 
 
 def test_table_symmetries_and_fallbacks(table):
     # the table's own exact ground runs at tolerance 1e-5 (railvib.strip_load.ground_under_track)
     exact = rv.ground_under_track(rv.presets.ground("sheng2004"), HALF_WIDTH, tolerance=1e-5)
-    beta = np.array([0.3, -0.3, 0.3, 5e-4, 150.0, 0.7])
-    omega = 2 * np.pi * np.array([12.0, 12.0, -12.0, 8.0, 40.0, 0.01])
+    beta = np.array([0.3, -0.3, 0.3, 5e-6, 150.0, 0.7])
+    omega = 2 * np.pi * np.array([12.0, 12.0, -12.0, 8.0, 40.0, 5e-5])
     k = table.stiffness(beta=beta, omega=omega)
     # even in beta, conjugate in omega: exactly, the same table nodes are read
     assert k[1] == k[0] and k[2] == np.conj(k[0])
-    # outside the table (|beta| < 1e-3, |beta| > 100, f < 0.05 Hz) the exact ground answers
+    # outside the table (|beta| < 1e-5, |beta| > 100, f < 1e-4 Hz) the exact ground answers
     assert np.array_equal(k[3:], exact.stiffness(beta=beta[3:], omega=omega[3:]))
     # a batch at one frequency (a stationary load) is exact
     same = np.full(3, 2 * np.pi * 16.0)
@@ -97,3 +123,34 @@ def test_nodes_are_built_in_lazy_blocks_where_read():
     assert table.nodes_built == built
     exact = rv.ground_under_track(ground, 1.2, tolerance=1e-5).stiffness(beta=np.array([0.8]), omega=np.array([2 * np.pi * 20.0]))
     assert abs(k[0] / exact[0] - 1.0) < 1e-3
+
+
+def test_interpolation_at_the_low_ends_of_the_table(table):
+    # Every moving-load line samples beside beta = Omega/c, where omega = Omega - beta c is
+    # tiny, and fine grids sample beside beta = 0: those pairs are interpolated from the table
+    # down to 1e-4 Hz and 1e-5 rad/m. Against the exact ground there: 1e-3 as in the
+    # mid-range test (the ground is nearly static; the geometric grid resolves it alike).
+    exact = rv.ground_under_track(rv.presets.ground("sheng2004"), HALF_WIDTH, tolerance=1e-5)
+    beta = np.array([0.05, 0.2, 1.3, 2e-5, 3e-4, 4e-3])
+    omega = 2 * np.pi * np.array([3e-4, -2e-3, 0.02, 7.0, -30.0, 0.7])
+    k, reference = table.stiffness(beta=beta, omega=omega), exact.stiffness(beta=beta, omega=omega)
+    assert np.all(np.abs(k / reference - 1.0) < 1e-3), np.abs(k / reference - 1.0)
+
+
+def test_interpolation_where_k_G_is_nearly_singular():
+    # Where the strip's displacement nearly cancels, H passes close to zero and k_G = 1/H has
+    # a near-pole (|k_G| 2e10 -> 8e10 N/m^2 between 47.5 and 47.6 Hz at beta = 0.287 rad/m).
+    # Interpolating k_G there was 120 % off at the mid-cell point below; interpolating H (the
+    # table's way) is within 3e-3 of the local |H| (measured 1e-3), and K_R within 2e-3.
+    ground = rv.presets.ground("sheng2004")
+    exact = rv.ground_under_track(ground, HALF_WIDTH, tolerance=1e-5)
+    table = rv.ground_under_track(ground, HALF_WIDTH, tabulated=True)
+    engine = rv.TrackGround(rv.presets.track("sheng2004_heavier"), ground)._engine
+    beta = np.array([0.2786391938017763, 0.2786391938017763 * 1.025])
+    omega = np.full(2, 2 * np.pi * 47.67577763752953)
+    h_exact = exact.displacement(beta=beta, omega=omega, y=0.0)
+    h_table = table.displacement(beta=np.append(beta, 1.0), omega=np.append(omega, 1.001 * omega[0]), y=0.0)[:-1]
+    assert np.abs(h_table - h_exact).max() <= 3e-3 * np.abs(h_exact).max()
+    k_exact = engine.condense_on(beta=beta, omega=omega, ground_stiffness=1 / h_exact)[0]
+    k_table = engine.condense_on(beta=beta, omega=omega, ground_stiffness=1 / h_table)[0]
+    assert np.abs(k_table / k_exact - 1.0).max() <= 2e-3

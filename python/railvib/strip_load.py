@@ -173,16 +173,18 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
         return _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=b, tolerance=tolerance)
     materials = list(ground.layers) + ([ground.halfspace] if ground.halfspace is not None else [])
     loss = min(m.loss_factor for m in materials)
-    # Features of k_G are about eta wide in ln(beta) and, for dispersive guided modes, down to
-    # about eta/2 in ln(omega) (tabulated_ground_under_track.hpp): four nodes across each in
-    # beta and about six in omega. For the Table 2 ground (eta = 0.1) this measured a largest
-    # interpolation error of 2e-4 of k_G at probes midway between nodes over 1-200 Hz
-    # (tests/test_tabulated_ground.py). The ratios are clamped so that a very light damping
-    # cannot make the table explode; the error is then larger, and interpolation_error says so.
+    # Features of H = 1/k_G are about eta wide in ln(beta) and, for dispersive guided modes,
+    # down to about eta/2 in ln(omega) (tabulated_ground_under_track.hpp): four nodes across
+    # each in beta and about six in omega. For the Table 2 ground (eta = 0.1), at points midway
+    # between nodes over 1-400 Hz: H within 3e-3 of the local |H|, except on the ridge
+    # beta = omega / c_R (the layer's Rayleigh wave, a branch-type peak) where it is up to
+    # 2.2e-2; K_R of the heavier track within 1.2e-3 everywhere (tests/test_tabulated_ground.py).
+    # The ratios are clamped so that a very light damping cannot make the table explode; the
+    # error is then larger, and interpolation_error says so.
     wavenumber_ratio = 1.0 + min(max(loss / 4.0, 0.005), 0.05)
     omega_ratio = 1.0 + min(max(loss / 12.0, 0.002), 0.02)
-    # The table's nodes need not be more accurate than its interpolation (~2e-4): 1e-5 keeps
-    # them 20x below it and makes the nodes cheaper.
+    # The table's nodes need not be more accurate than its interpolation (>= 3e-4 between
+    # nodes): 1e-5 keeps them well below it and makes the nodes cheaper.
     return _shared_table(ground, b, max(tolerance, 1e-5), wavenumber_ratio, omega_ratio)
 
 
@@ -202,9 +204,13 @@ def _shared_table(ground, half_width, tolerance, wavenumber_ratio, omega_ratio):
     return table
 
 
-# The (beta, omega) range of the moving-load table: wavenumbers from 1e-3 rad/m (below it the
-# pairs go to the exact ground) to 100 rad/m (moving-load lines of the paper's tracks sample
-# |beta| <= ~20 rad/m; the rail's bending dominates far below 100); frequencies from 0.05 Hz to
-# 1 kHz, which covers omega = Omega - beta c for those lines at load frequencies to 500 Hz and
-# speeds to 100 m/s. Pairs outside go to the exact ground (slow: one kappa-table each).
-TABLE_RANGE = dict(wavenumber_min=1e-3, wavenumber_max=100.0, omega_min=2 * np.pi * 0.05, omega_max=2 * np.pi * 1000.0)
+# The (beta, omega) range of the moving-load table: wavenumbers from 1e-5 rad/m to 100 rad/m
+# (moving-load lines of the paper's tracks sample |beta| <= ~40 rad/m; the rail's bending
+# dominates far below 100); frequencies from 1e-4 Hz to 1 kHz, which covers omega = Omega -
+# beta c for those lines at load frequencies to 500 Hz and speeds to 100 m/s. Pairs outside
+# go to the exact ground (one kappa-table each, ~1-2 ms). The low ends matter: every line has
+# samples beside beta = Omega/c (omega = -+ c h/2, -+ 3 c h/2, ...) and, on fine grids, beside
+# beta = 0; with the ends at 0.05 Hz and 1e-3 rad/m those fell outside and cost half of a
+# warm Mk 3 rail-receptance step (0.96 s -> 0.48 s for 112 lines). The extra rows and blocks
+# are built only where such samples read them.
+TABLE_RANGE = dict(wavenumber_min=1e-5, wavenumber_max=100.0, omega_min=2 * np.pi * 1e-4, omega_max=2 * np.pi * 1000.0)

@@ -113,8 +113,8 @@ class TrackGround:
     :class:`~railvib.LayeredGround` (through the integrals across the contact width,
     :mod:`railvib.strip_load`). ground_table: for a LayeredGround, tabulate k_G(beta, omega)
     for moving loads (built on first use, a few seconds; then a moving-load line costs
-    milliseconds instead of seconds; interpolation error ~2e-4 of k_G for the paper's
-    ground); False evaluates every wavenumber exactly.
+    milliseconds instead of seconds; K_R within ~1e-3 of the exact ground for the paper's,
+    see :func:`railvib.ground_under_track`); False evaluates every wavenumber exactly.
     """
 
     def __init__(self, track: Union[TrackStack, BallastedTrack, SlabTrack], ground: Ground, *,
@@ -220,8 +220,8 @@ class TrackGround:
         shape. Returns a complex array of shape ``frequency.shape + x.shape``, or with
         ``full_output=True`` a :class:`MovingLoadResult` with the error estimate (of the
         wavenumber rule; on a LayeredGround with ``ground_table=True`` it does not include the
-        interpolation of the k_G table, measured at <= 2e-4 of k_G for the paper's ground and
-        available as ``ground_under_track(..., tabulated=True).interpolation_error``). tolerance:
+        interpolation of the k_G table, which keeps K_R within ~1e-3 for the paper's ground and
+        is measured by ``ground_under_track(..., tabulated=True).interpolation_error``). tolerance:
         target error relative to the largest |w| (including the one under the load); grid: a
         :class:`WavenumberGrid` to use instead of the automatic one; threads: load frequencies
         computed in parallel (every ground's engine allows concurrent calls: the Winkler bed,

@@ -1,6 +1,7 @@
 #pragma once
 /// @file tabulated_ground_under_track.hpp
-/// @brief k_G(beta, omega) of a layered ground under a track, tabulated for moving loads.
+/// @brief k_G(beta, omega) of a layered ground under a track, tabulated (as H = 1/k_G) for
+/// moving loads.
 ///
 /// Why. A moving-load line samples the ground at omega = Omega - beta c: every wavenumber has
 /// its own frequency, so LayeredGroundUnderTrack, whose cost is one kappa-table of G per
@@ -8,11 +9,21 @@
 /// (~10 s a line). But k_G does not depend on the speed or on Omega: one table over
 /// (beta, omega) serves every line, every load frequency and every speed.
 ///
-/// The grid. k_G (even in beta; k_G(beta, -omega) = conj k_G(beta, omega)) is stored on
-/// beta_m = beta_min r_b^m (m = 0..M) and omega_j = omega_min r_w^j (j = 0..J), geometric
-/// ratios r_b, r_w, and interpolated by 4x4-point Lagrange polynomials in (ln beta,
-/// ln omega). Geometric spacing is what the ground needs: with hysteretic damping eta the
-/// features of k_G (the guided modes of the layers smeared across the track width, the
+/// The grid. The centreline displacement H = H(beta, 0, omega) = 1/k_G (even in beta;
+/// conjugate in omega) is stored on beta_m = beta_min r_b^m (m = 0..M) and omega_j =
+/// omega_min r_w^j (j = 0..J), geometric ratios r_b, r_w, interpolated by 4x4-point Lagrange
+/// polynomials in (ln beta, ln omega), and k_G = 1 / H_interpolated.
+///
+/// Why H and not k_G. H is the integral of G across the width: bounded, and smooth on the
+/// scale the damping sets. k_G = 1/H has near-poles where H passes close to zero (the
+/// strip's displacement cancels between radiated waves: at beta = 0.287 rad/m, |k_G| goes
+/// from 2e10 to 8e10 N/m^2 between 47.5 and 47.6 Hz on the Table 2 ground), and interpolating
+/// k_G there was up to 120 % off (38 % of rows between 40 and 200 Hz had errors > 1e-3).
+/// Interpolating H keeps the error small against the neighbourhood's |H|; where |H| is
+/// small, k_G is huge and in series with a ballast or pad spring hardly matters.
+///
+/// Geometric spacing is what the ground needs: with hysteretic damping eta the
+/// features of H (the guided modes of the layers smeared across the track width, the
 /// cut-ons) have a width proportional to where they are, about eta beta (c / c_g) in beta at
 /// fixed omega and about eta omega (c_g / c) in omega at fixed beta, c and c_g the phase and
 /// group speeds of the mode. A dispersive mode (c_g < c) is therefore narrower in omega:
@@ -144,47 +155,26 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     }
   }
 
-  /// k_G(beta, omega) [N/m^2] for n pairs.
+  /// k_G(beta, omega) = 1/H [N/m^2] for n pairs (0 where H is infinite, as the exact ground).
   void stiffness(const Real* beta, const Real* omega, std::size_t n, Complex* out) const override {
-    if (n == 0) return;
-    if (std::all_of(omega, omega + n, [&](Real w) { return w == omega[0]; })) {
-      exact_->stiffness(beta, omega, n, out);  // one frequency: the exact ground is cheap
-      return;
-    }
-    std::vector<std::size_t> exact_pairs;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(beta[i]) || !std::isfinite(omega[i]))
-        throw std::invalid_argument("beta and omega must be finite");
-      if (!tabulated(beta[i], omega[i])) exact_pairs.push_back(i);
-    }
-    ensure_blocks(beta, omega, n);
+    centreline(beta, omega, n, out);
     for (std::size_t i = 0; i < n; ++i)
-      if (tabulated(beta[i], omega[i])) out[i] = interpolate(std::abs(beta[i]), omega[i]);
-    if (!exact_pairs.empty()) {
-      std::vector<Real> b(exact_pairs.size()), w(exact_pairs.size());
-      std::vector<Complex> k(exact_pairs.size());
-      for (std::size_t e = 0; e < exact_pairs.size(); ++e) {
-        b[e] = beta[exact_pairs[e]];
-        w[e] = omega[exact_pairs[e]];
-      }
-      exact_->stiffness(b.data(), w.data(), b.size(), k.data());
-      for (std::size_t e = 0; e < exact_pairs.size(); ++e) out[exact_pairs[e]] = k[e];
-    }
+      out[i] = std::isinf(out[i].real()) ? Complex(0.0) : out[i] == 0.0 ? Complex(std::numeric_limits<Real>::infinity(), 0.0)
+                                                                          : 1.0 / out[i];
   }
 
-  /// H(beta, y, omega) [m^2/N]: 1/k_G on the centreline (the definition of k_G), exact off it.
+  /// H(beta, y, omega) [m^2/N]: interpolated on the centreline, exact off it.
   void displacement(const Real* beta, const Real* omega, std::size_t n, Real y, Complex* out) const override {
     if (y != 0.0) {
       exact_->displacement(beta, omega, n, y, out);
       return;
     }
-    stiffness(beta, omega, n, out);
-    for (std::size_t i = 0; i < n; ++i)
-      out[i] = out[i] == 0.0 ? Complex(std::numeric_limits<Real>::infinity(), 0.0) : 1.0 / out[i];
+    centreline(beta, omega, n, out);
   }
 
-  /// @brief The largest relative interpolation error |k - k_exact| / |k_exact| at `probes`
-  /// points midway between nodes in both directions, spread over the rows with omega_j in
+  /// @brief The largest interpolation error of H at `probes` points midway between nodes in
+  /// both directions, relative to the largest |H| of the 16 nodes around each (the local
+  /// scale: H may pass near zero between them), spread over the rows with omega_j in
   /// [omega_low, omega_high] [rad/s] (builds the blocks they read). Costs about one
   /// kappa-table per probe.
   Real interpolation_error(Real omega_low, Real omega_high, std::size_t probes) const {
@@ -200,11 +190,14 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
       w.push_back(omega_min_ * std::exp((j + 0.5) * log_omega_ratio_));
     }
     std::vector<Complex> exact(b.size());
-    exact_->stiffness(b.data(), w.data(), b.size(), exact.data());
+    exact_->displacement(b.data(), w.data(), b.size(), 0.0, exact.data());
     ensure_blocks(b.data(), w.data(), w.size());
     Real worst = 0.0;
-    for (std::size_t p = 0; p < b.size(); ++p)
-      worst = std::max(worst, std::abs(interpolate(b[p], w[p]) - exact[p]) / std::abs(exact[p]));
+    for (std::size_t p = 0; p < b.size(); ++p) {
+      Real scale = 0.0;
+      const Complex h = interpolate(b[p], w[p], &scale);
+      worst = std::max(worst, std::abs(h - exact[p]) / scale);
+    }
     return worst;
   }
 
@@ -214,6 +207,35 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     return b >= beta_min_ && b <= beta_max_ && w >= omega_min_ && w <= omega_max_;
   }
 
+
+  /// H(beta, 0, omega) for n pairs: interpolated where tabulated, else (and for a batch at
+  /// one frequency: a stationary load, a fixed-point spectrum, where it is cheap) exact.
+  void centreline(const Real* beta, const Real* omega, std::size_t n, Complex* out) const {
+    if (n == 0) return;
+    if (std::all_of(omega, omega + n, [&](Real w) { return w == omega[0]; })) {
+      exact_->displacement(beta, omega, n, 0.0, out);
+      return;
+    }
+    std::vector<std::size_t> exact_pairs;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(beta[i]) || !std::isfinite(omega[i]))
+        throw std::invalid_argument("beta and omega must be finite");
+      if (!tabulated(beta[i], omega[i])) exact_pairs.push_back(i);
+    }
+    ensure_blocks(beta, omega, n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (tabulated(beta[i], omega[i])) out[i] = interpolate(std::abs(beta[i]), omega[i]);
+    if (!exact_pairs.empty()) {
+      std::vector<Real> b(exact_pairs.size()), w(exact_pairs.size());
+      std::vector<Complex> h(exact_pairs.size());
+      for (std::size_t e = 0; e < exact_pairs.size(); ++e) {
+        b[e] = beta[exact_pairs[e]];
+        w[e] = omega[exact_pairs[e]];
+      }
+      exact_->displacement(b.data(), w.data(), b.size(), 0.0, h.data());
+      for (std::size_t e = 0; e < exact_pairs.size(); ++e) out[exact_pairs[e]] = h[e];
+    }
+  }
 
   /// Builds every block the tabulated pairs of a batch will read.
   void ensure_blocks(const Real* beta, const Real* omega, std::size_t n) const {
@@ -264,7 +286,8 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
       const std::size_t last = std::min(first + block, betas_.size());
       const StripLoadIntegrals& integrals = *integrals_[j];
       built[q].resize(last - first);
-      for (std::size_t m = first; m < last; ++m) built[q][m - first] = integrals.stiffness(betas_[m]);
+      const Real centre = 0.0;
+      for (std::size_t m = first; m < last; ++m) integrals.evaluate(betas_[m], &centre, 1, &built[q][m - first]);
     });
     for (std::size_t q = 0; q < missing.size(); ++q) {
       blocks_[missing[q]] = std::move(built[q]);
@@ -293,8 +316,9 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     weights[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
   }
 
-  /// Bicubic interpolation in (ln beta, ln |omega|); its blocks must exist. beta >= 0.
-  Complex interpolate(Real beta, Real omega) const {
+  /// Bicubic interpolation of H in (ln beta, ln |omega|); its blocks must exist. beta >= 0.
+  /// scale, if not null, receives the largest |H| of the 16 nodes read.
+  Complex interpolate(Real beta, Real omega, Real* scale = nullptr) const {
     const Real u = std::log(beta / beta_min_) / log_beta_ratio_;
     const Real v = std::log(std::abs(omega) / omega_min_) / log_omega_ratio_;
     const int m0 = stencil_base(u, static_cast<int>(betas_.size()));
@@ -308,7 +332,9 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
       Complex along = 0.0;
       for (int c = 0; c < 4; ++c) {
         const std::size_t m = static_cast<std::size_t>(m0 + c);
-        along += wb[c] * blocks_[row + m / block][m % block];
+        const Complex node = blocks_[row + m / block][m % block];
+        along += wb[c] * node;
+        if (scale) *scale = std::max(*scale, std::abs(node));
       }
       sum += ww[a] * along;
     }
