@@ -180,4 +180,8 @@ def test_ground_transfer_equals_condensation_times_strip_load(track):
         expected_H = rv.strip_load_response(tg.ground, beta, y, f, half_width=1.35, tolerance=1e-6)
         centre = np.abs(rv.strip_load_response(tg.ground, beta, 0.0, f, half_width=1.35))[:, None]
         assert np.allclose(transfer, expected_T, rtol=5e-4, atol=0)
+        # even in beta (the spectra evaluate one sign): beta = -0.4 and 0.4 agree to rounding
+        mirrored, H_mirrored = tg.ground_transfer(-beta, y, f, tolerance=1e-4)
+        np.testing.assert_allclose(mirrored, transfer, rtol=1e-12)
+        np.testing.assert_allclose(H_mirrored, H, rtol=1e-12)
         assert np.all(np.abs(H - expected_H) <= 5e-4 * np.abs(expected_H) + 1e-6 * centre)

@@ -211,12 +211,13 @@ def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, 
     k_s = omega / slow
     inner, outer = 2.0 * k_s, 2.0 * k_s + DECAY / y_min
     spacing = k_s / points
-    mid, w_mid = _gauss_2(*_cells(-inner, inner, 2.0 * spacing))
+    mid, w_mid = _gauss_2(*_cells(0.0, inner, 2.0 * spacing))
     right, w_right = _gauss_2(*_graded_cells(
         inner, outer, lambda d: 2.0 * min(4.0 * spacing, 0.25 / min(y_max, DECAY / max(d, 1e-300)))))
-    nodes = np.concatenate([-right[::-1], mid, right])
-    weights = np.concatenate([w_right[::-1], w_mid, w_right])
-    return nodes, weights
+    # mirrored exactly: U(beta*) is even in beta* (track and ground are), so the ground is
+    # computed once per |beta*|
+    half, w_half = np.concatenate([mid, right]), np.concatenate([w_mid, w_right])
+    return np.concatenate([-half[::-1], half]), np.concatenate([w_half[::-1], w_half])
 
 
 @dataclass(frozen=True)
@@ -281,9 +282,12 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     t0 = time.perf_counter()
 
     def ground(i):
-        betas = np.concatenate([node_sets[i][0], [-TWO_PI * coarse[i] / c]])
-        transfer, H = tg.ground_transfer(betas, y, coarse[i], tolerance=settings.ground_tolerance)
-        return transfer[:, None] * H                   # U (n_nodes + 1, n_y) [m^2/N]
+        # U (n_nodes + 1, n_y) [m^2/N], the last row at the quasi-static beta* = -omega/c; U is
+        # even in beta*, and the nodes come in exact +- pairs: one evaluation per |beta*|
+        magnitude, index = np.unique(np.abs(np.concatenate([node_sets[i][0], [TWO_PI * coarse[i] / c]])),
+                                     return_inverse=True)
+        transfer, H = tg.ground_transfer(magnitude, y, coarse[i], tolerance=settings.ground_tolerance)
+        return (transfer[:, None] * H)[index.ravel()]
 
     if settings.threads > 1:
         with ThreadPoolExecutor(max_workers=settings.threads) as pool:
