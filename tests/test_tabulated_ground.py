@@ -23,22 +23,23 @@ def lighter_on_table2():
 
 def test_interpolation_error_between_nodes(table):
     # Probes midway between nodes in both directions (the worst place for cubic Lagrange
-    # interpolation), errors of H relative to the largest |H| of each stencil: 1.4e-3 was
-    # measured with 400 probes over 1-200 Hz; 3e-3 is the largest found off the Rayleigh
-    # ridge by a scan of every mid-cell point of 80 rows (the ridge: the next test).
+    # interpolation), errors of H relative to the largest |H| of each stencil: 1.3e-3 was
+    # measured with 400 probes over 1-200 Hz; a scan of every mid-cell point of 50 rows
+    # found 1.9e-3 off the Rayleigh ridge (the ridge: the next test). Bound 3e-3.
     assert table.interpolation_error(2 * np.pi * 1.0, 2 * np.pi * 200.0, 400) <= 3e-3
 
 
 def test_interpolation_on_the_rayleigh_ridge_and_what_the_track_sees():
     # At beta = omega / c_R (c_R = 77.2 m/s, the layer's Rayleigh wave at high frequency) H has
-    # a branch-type peak about eta/2 wide: the cubic rule on nodes 2.5 % apart errs by up to
-    # 2.2 % of the local |H| there (measured, mid-cell points 100-250 Hz). What the track sees
-    # is K_R: within 1.2e-3 of the exact ground's (measured); bounds 3 % and 2e-3.
+    # a branch-type peak about eta/2 wide: the cubic rule on nodes 1.7 % apart errs by up to
+    # 0.7 % of the local |H| there (measured, mid-cell points 100-250 Hz; 2.2 % with the
+    # earlier 2.5 %), the worst of the table. What the track sees is K_R: within 3e-6 of the
+    # exact ground's at these points (7.8e-4 at worst over the table). Bounds 1.5 % and 2e-3.
     ground = rv.presets.ground("sheng2004")
     exact = rv.ground_under_track(ground, HALF_WIDTH, tolerance=1e-5)
     table = rv.ground_under_track(ground, HALF_WIDTH, tabulated=True)
     engine = rv.TrackGround(rv.presets.track("sheng2004_heavier"), ground)._engine
-    r_b, r_w = 1.025, 1.0 + 0.1 / 12
+    r_b, r_w = 1.0 + 0.1 / 6, 1.0 + 0.1 / 8     # the table's ratios for this ground (eta = 0.1)
     b_min, w_min = rv.strip_load.TABLE_RANGE["wavenumber_min"], rv.strip_load.TABLE_RANGE["omega_min"]
     for f in (100.0, 160.0, 250.0):
         omega = w_min * r_w ** (np.floor(np.log(2 * np.pi * f / w_min) / np.log(r_w)) + 0.5)
@@ -48,7 +49,7 @@ def test_interpolation_on_the_rayleigh_ridge_and_what_the_track_sees():
         h_exact = exact.displacement(beta=beta, omega=w, y=0.0)
         h_table = table.displacement(beta=np.append(beta, 1.0), omega=np.append(w, 1.001 * omega), y=0.0)[:-1]
         scale = np.abs(h_exact).max()
-        assert np.abs(h_table - h_exact).max() <= 0.03 * scale
+        assert np.abs(h_table - h_exact).max() <= 0.015 * scale
         k_exact = engine.condense_on(beta=beta, omega=w, ground_stiffness=1 / h_exact)[0]
         k_table = engine.condense_on(beta=beta, omega=w, ground_stiffness=1 / h_table)[0]
         assert np.abs(k_table / k_exact - 1.0).max() <= 2e-3
@@ -141,7 +142,8 @@ def test_interpolation_where_k_G_is_nearly_singular():
     # Where the strip's displacement nearly cancels, H passes close to zero and k_G = 1/H has
     # a near-pole (|k_G| 2e10 -> 8e10 N/m^2 between 47.5 and 47.6 Hz at beta = 0.287 rad/m).
     # Interpolating k_G there was 120 % off at the mid-cell point below; interpolating H (the
-    # table's way) is within 3e-3 of the local |H| (measured 1e-3), and K_R within 2e-3.
+    # table's way) is within 3e-3 of the local |H| (measured 1.5e-3), and K_R within 2e-3
+    # (measured 1.2e-4).
     ground = rv.presets.ground("sheng2004")
     exact = rv.ground_under_track(ground, HALF_WIDTH, tolerance=1e-5)
     table = rv.ground_under_track(ground, HALF_WIDTH, tabulated=True)

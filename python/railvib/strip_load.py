@@ -158,7 +158,7 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
     A WinklerFoundation gives ``_core.WinklerFoundation(stiffness, damping)``; a LayeredGround
     gives ``_core.LayeredGroundUnderTrack(ground, half_width, tolerance)``, or with
     ``tabulated=True`` a ``_core.TabulatedGroundUnderTrack`` around it: k_G tabulated on
-    geometric (beta, omega) grids of ratios 1 + eta_min/4 and 1 + eta_min/12 (eta_min the
+    geometric (beta, omega) grids of ratios 1 + eta_min/6 and 1 + eta_min/8 (eta_min the
     smallest loss factor of the ground) for moving loads, where every wavenumber has its own
     frequency (``cpp/include/railvib/ground/tabulated_ground_under_track.hpp``), one table
     shared by every caller with the same ground and half-width. All offer
@@ -174,15 +174,17 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
     materials = list(ground.layers) + ([ground.halfspace] if ground.halfspace is not None else [])
     loss = min(m.loss_factor for m in materials)
     # Features of H = 1/k_G are about eta wide in ln(beta) and, for dispersive guided modes,
-    # down to about eta/2 in ln(omega) (tabulated_ground_under_track.hpp): four nodes across
-    # each in beta and about six in omega. For the Table 2 ground (eta = 0.1), at points midway
-    # between nodes over 1-400 Hz: H within 3e-3 of the local |H|, except on the ridge
-    # beta = omega / c_R (the layer's Rayleigh wave, a branch-type peak) where it is up to
-    # 2.2e-2; K_R of the heavier track within 1.2e-3 everywhere (tests/test_tabulated_ground.py).
+    # down to about eta/2 in ln(omega) (tabulated_ground_under_track.hpp), but the sharpest is
+    # the ridge beta = omega / c_R (the layer's Rayleigh wave, a branch-type peak, narrow in
+    # beta): six nodes per eta in beta, four per eta/2 in omega. For the Table 2 ground
+    # (eta = 0.1), at points midway between nodes over 1-400 Hz: H within 2e-3 of the local
+    # |H| off the ridge and 7.3e-3 on it; K_R within 7.8e-4 (heavier track) and 4.7e-4 (slab)
+    # of the exact ground's (tests/test_tabulated_ground.py). Ratios eta/4 and eta/12, the
+    # same number of nodes, gave 2.2e-2 on the ridge and 1.2e-3 in K_R.
     # The ratios are clamped so that a very light damping cannot make the table explode; the
     # error is then larger, and interpolation_error says so.
-    wavenumber_ratio = 1.0 + min(max(loss / 4.0, 0.005), 0.05)
-    omega_ratio = 1.0 + min(max(loss / 12.0, 0.002), 0.02)
+    wavenumber_ratio = 1.0 + min(max(loss / 6.0, 0.005), 0.05)
+    omega_ratio = 1.0 + min(max(loss / 8.0, 0.002), 0.02)
     # The table's nodes need not be more accurate than its interpolation (>= 3e-4 between
     # nodes): 1e-5 keeps them well below it and makes the nodes cheaper.
     return _shared_table(ground, b, max(tolerance, 1e-5), wavenumber_ratio, omega_ratio)
