@@ -210,11 +210,21 @@ class TrainModel:
         f = omega / TWO_PI
         rail = _interpolate_in_log_frequency(table_frequency, table_values, np.abs(f))
         rail = np.where((f < 0)[:, None], np.conj(rail), rail)
-        coupling, _ = self._coupling_matrix(f, rail[:, self._distance_index])
-        # exp(-i beta (a_l - a_k)) = e_l conj(e_k), e_l = exp(-i beta a_l)
+        # C = Sigma_R + Sigma_T + diag(1/k_H), assembled in place (no (n, M, M) temporaries)
+        coupling = rail[:, self._distance_index]
+        start = 0
+        for vehicle, block in self.train._vehicle_receptances(f):
+            n = block.shape[-1]
+            coupling[:, start:start + n, start:start + n] += block
+            start += n
+        with np.errstate(divide="ignore"):
+            compliance = np.where(np.isinf(self._contact), 0.0, 1.0 / self._contact)
+        diagonal = np.arange(self._positions.size)
+        coupling[:, diagonal, diagonal] += compliance
+        # (C o e e^H) Q = -1 with e_l = exp(-i beta a_l) is diag(e) C diag(conj e) Q = -1, so
+        # Q = -e o C^-1 conj(e): the phases go to the right-hand side, not into the matrix
         e = np.exp(-1j * (omega / speed)[:, None] * self._positions[None, :])
-        coupling *= e[:, :, None] * np.conj(e)[:, None, :]
-        return _solve(coupling, -np.ones((f.size, self._positions.size), dtype=complex))
+        return -e * _solve(coupling, np.conj(e))
 
     def predict(self, speed, distances, roughness, **options):
         """Ground vibration at fixed points beside the track (paper Eq. 24-35):

@@ -311,7 +311,8 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         psd = roughness.two_sided_psd(big_omega / (TWO_PI * c))
         w = weight * psd / (TWO_PI * c ** 2)                                  # dn = d beta*/2pi
         amp = np.abs(U[:-1]) ** 2 * w[:, None]                                # (n_nodes, n_y)
-        D[i] = np.einsum("ny,nl,nm->ylm", amp, Q, np.conj(Q))
+        for iy in range(y.size):                                              # D_lm, by BLAS
+            D[i, iy] = (Q * amp[:, iy, None]).T @ np.conj(Q)
         t_sum += time.perf_counter() - t0
     timing.update(ground=t_ground, forces=t_force, quadrature=t_sum)
 
@@ -328,22 +329,29 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     norm = np.sqrt(np.maximum(diag[..., :, None] * diag[..., None, :], tiny))
     coherence = np.where(norm > tiny, D / norm, 0.0)
     log_diag = np.log(np.maximum(diag, tiny))
+    # linear in ln f between coarse points k and k + 1 (np.interp's rule): one set of weights
+    interval = np.clip(np.searchsorted(x, xf, side="right") - 1, 0, max(x.size - 2, 0))
+    upper = np.minimum(interval + 1, x.size - 1)
+    gap = x[upper] - x[interval]
+    t = np.divide(xf - x[interval], gap, out=np.zeros_like(xf), where=gap > 0)
     dynamic = np.empty((y.size, fine.size))
     quasi = np.empty((y.size, fine.size))
-    phase_qs = np.abs(np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c) @ loads) ** 2
+    phases = np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)   # the exact array factor
+    phase_qs = np.abs(phases @ loads) ** 2
     for iy in range(y.size):
         quasi[iy] = np.exp(np.interp(xf, x, np.log(np.maximum(g_qs[:, iy], tiny)))) * phase_qs
-        amplitude = np.empty((fine.size, n_axles))
-        for l in range(n_axles):
-            amplitude[:, l] = np.sqrt(np.exp(np.interp(xf, x, log_diag[:, iy, l])))
+        log_amplitude = (1.0 - t)[:, None] * log_diag[interval, iy] + t[:, None] * log_diag[upper, iy]
+        amplitude = np.exp(0.5 * log_amplitude)
         amplitude[amplitude < np.sqrt(tiny) * 10] = 0.0
-        rho = np.empty((fine.size, n_axles, n_axles), dtype=complex)
-        for l in range(n_axles):
-            for m in range(n_axles):
-                rho[:, l, m] = (np.interp(xf, x, coherence[:, iy, l, m].real)
-                                + 1j * np.interp(xf, x, coherence[:, iy, l, m].imag))
-        s = amplitude * np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)
-        dynamic[iy] = np.real(np.einsum("fl,flm,fm->f", s, rho, np.conj(s)))
+        s = amplitude * phases
+        # sum_lm s_l rho_lm conj(s_m), rho linear between the coarse coherences: per interval,
+        # (1 - t) s rho_k s^H + t s rho_k+1 s^H by matrix products
+        for k in np.unique(interval):
+            at = np.flatnonzero(interval == k)
+            sk = s[at]
+            lower_form = np.real(np.sum((sk @ coherence[k, iy]) * np.conj(sk), axis=1))
+            upper_form = np.real(np.sum((sk @ coherence[upper[k], iy]) * np.conj(sk), axis=1))
+            dynamic[iy, at] = (1.0 - t[at]) * lower_form + t[at] * upper_form
     timing["array_factor"] = time.perf_counter() - t0
     return fine, dynamic.clip(min=0.0), quasi, timing
 

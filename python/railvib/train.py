@@ -148,13 +148,19 @@ class Train:
         f = _frequencies(frequency)
         size = self.number_of_axles
         out = np.zeros(f.shape + (size, size), dtype=complex)
-        cache: dict = {}
         start = 0
-        for vehicle in self.vehicles:
+        for vehicle, block in self._vehicle_receptances(f):
             n = vehicle.number_of_wheelsets
-            block = cache.get(id(vehicle))
-            if block is None:
-                block = cache[id(vehicle)] = vehicle.receptance(f)
             out[..., start:start + n, start:start + n] = block
             start += n
         return out
+
+    def _vehicle_receptances(self, frequency):
+        """(vehicle, Sigma_W(frequency)) in running order, each vehicle object computed once
+        (a train of identical coaches costs one vehicle). frequency [Hz] checked by the caller."""
+        cache: dict = {}
+        for vehicle in self.vehicles:
+            block = cache.get(id(vehicle))
+            if block is None:
+                block = cache[id(vehicle)] = vehicle.receptance(frequency)
+            yield vehicle, block
