@@ -200,6 +200,24 @@ def test_receptance_matrix_at_the_contacts():
     assert many.shape == (2, 4, 4) and np.array_equal(many[1], S)
 
 
+@pytest.mark.parametrize("frequency,speed", [(0.0, 40.0), (20.0, 60.0), (80.0, 60.0)])
+def test_many_points_converge_within_the_estimate(frequency, speed):
+    # Above 24 points the estimate is formed at 24 probes spread over |x| (x = 0 and the
+    # largest included) and the values everywhere: the distances of a 3-coach Mk 3 (46 of
+    # them, out to 55 m) must still be within the returned estimate of a 4x finer grid, at
+    # every point, and the estimate below the tolerance asked (1e-6 of w(0)).
+    tg = lighter_on_winkler()
+    a = np.concatenate([MK3_CONTACTS - 23.0 * k for k in range(3)])
+    x = np.unique(a[:, None] - a[None, :])
+    assert x.size > 24
+    auto = tg.rail_receptance(frequency, speed, x, full_output=True)
+    assert auto.converged
+    finer = tg.rail_receptance(frequency, speed, x, full_output=True,
+                               grid=rv.WavenumberGrid(auto.wavenumber_step / 2, auto.grid_size * 4))
+    assert np.all(np.abs(finer.values - auto.values) <= auto.error_estimate)
+    assert auto.error_estimate.max() <= 1e-6 * abs(auto.values[x == 0.0][0])
+
+
 def test_line_equals_points_on_the_same_grid():
     # The FFT line and the direct sums are the same rule; 1e-10 of the largest value: FFT rounding.
     tg = lighter_on_winkler()

@@ -475,16 +475,27 @@ struct Measured {
   Real range_error;
 };
 
-/// @brief The adaptive loop shared by points and lines. `measure(fine, coarse)` forms the
-/// outputs of both rules, keeps those of the fine one, and returns what it measured.
+/// @brief The adaptive loop shared by points and lines. `measure(fine, coarse, all)` forms
+/// the outputs of the rules, keeps those of the fine one, and returns what it measured; with
+/// all == false it may look at a representative subset of the outputs only (many points),
+/// and the loop measures with all == true before it stops, refining further if that says so.
 template <class Measure>
 IntegrationReport integrate(const Integrand& F, const Features& features, WavenumberGrid start, bool adapt,
                             const IntegrationOptions& options, Measure&& measure) {
   Rule fine = make_rule(F, start.step, start.size, features);
   Rule coarse = make_rule(F, 2.0 * start.step, start.size / 2, features);
   IntegrationReport report;
+  bool all = false;
   for (;;) {
-    const Measured m = measure(fine, coarse);
+    Measured m = measure(fine, coarse, all);
+    const auto met = [&](const Measured& x) {
+      const Real target = 0.5 * options.tolerance * x.scale;
+      return x.range_error <= target && x.step_error <= target;
+    };
+    if (!all && (met(m) || !adapt || 2 * fine.size > options.max_size)) {
+      all = true;  // about to stop: the values and the estimate on every output
+      m = measure(fine, coarse, all);
+    }
     report.grid = WavenumberGrid{fine.step, fine.size};
     report.offset = fine.offset;
     report.scale = m.scale;
@@ -657,14 +668,51 @@ class MovingLoad {
     const detail::Features feat = features(Omega, speed);
     std::vector<Complex> wf(n + 1), wc(n + 1);
     std::vector<Real> range(n + 1), unused(n + 1);
-    auto measure = [&](detail::Rule& fine, detail::Rule& coarse) {
-      detail::point_values(fine, detail::fit_tail(fine, feat), at.data(), n + 1, wf.data(), range.data());
-      detail::point_values(coarse, detail::fit_tail(coarse, feat), at.data(), n + 1, wc.data(), unused.data());
+    // The estimate |w_h - w_2h| looks at up to `probes` outputs: xi = 0 (which sets the scale)
+    // and points spread over the sorted |xi| (the largest included, where the aliases of the
+    // coarse rule and so the estimate grow). While adapting, both rules are summed there
+    // only; before the loop stops the fine rule is summed at every output (the values), the
+    // coarse rule again at the probes: for a 10-coach train (322 distances) that halves the
+    // sums, which then dominate the line.
+    constexpr std::size_t probes = 24;
+    std::vector<Real> subset;
+    if (n + 1 > probes) {
+      std::vector<Real> sorted(at.begin() + 1, at.end());
+      std::sort(sorted.begin(), sorted.end(), [](Real a, Real b) { return std::abs(a) < std::abs(b); });
+      subset.push_back(0.0);
+      for (std::size_t k = 1; k < probes; ++k) subset.push_back(sorted[(k * (sorted.size() - 1)) / (probes - 1)]);
+    }
+    std::vector<Complex> probe_fine;
+    std::vector<Real> probe_range;
+    auto measure = [&](detail::Rule& fine, detail::Rule& coarse, bool all) {
       detail::Measured m{0.0, 0.0, 0.0};
-      for (std::size_t i = 0; i <= n; ++i) {
-        m.scale = std::max(m.scale, std::abs(wf[i]));
-        m.step_error = std::max(m.step_error, std::abs(wf[i] - wc[i]));
-        m.range_error = std::max(m.range_error, range[i]);
+      if (subset.empty()) {  // few outputs: both rules at all of them
+        detail::point_values(fine, detail::fit_tail(fine, feat), at.data(), n + 1, wf.data(), range.data());
+        detail::point_values(coarse, detail::fit_tail(coarse, feat), at.data(), n + 1, wc.data(), unused.data());
+        for (std::size_t i = 0; i <= n; ++i) {
+          m.scale = std::max(m.scale, std::abs(wf[i]));
+          m.step_error = std::max(m.step_error, std::abs(wf[i] - wc[i]));
+          m.range_error = std::max(m.range_error, range[i]);
+        }
+        return m;
+      }
+      const std::size_t k = subset.size();
+      probe_fine.resize(k);
+      probe_range.resize(k);
+      const detail::TailFit tail = detail::fit_tail(fine, feat);
+      detail::point_values(fine, tail, subset.data(), k, probe_fine.data(), probe_range.data());
+      detail::point_values(coarse, detail::fit_tail(coarse, feat), subset.data(), k, wc.data(), unused.data());
+      for (std::size_t i = 0; i < k; ++i) {
+        m.scale = std::max(m.scale, std::abs(probe_fine[i]));
+        m.step_error = std::max(m.step_error, std::abs(probe_fine[i] - wc[i]));
+        m.range_error = std::max(m.range_error, probe_range[i]);
+      }
+      if (all) {  // the values everywhere, and their scale and tail error
+        detail::point_values(fine, tail, at.data(), n + 1, wf.data(), range.data());
+        for (std::size_t i = 0; i <= n; ++i) {
+          m.scale = std::max(m.scale, std::abs(wf[i]));
+          m.range_error = std::max(m.range_error, range[i]);
+        }
       }
       return m;
     };
@@ -692,7 +740,7 @@ class MovingLoad {
     std::vector<Complex> lf, lc;
     std::vector<Real> rf, rc;
     ResponseLine out;
-    auto measure = [&](const detail::Rule& fine, const detail::Rule& coarse) {
+    auto measure = [&](const detail::Rule& fine, const detail::Rule& coarse, bool /*all: a line is one FFT*/) {
       detail::fft_line(fine, detail::fit_tail(fine, feat), fft, lf, rf);
       detail::fft_line(coarse, detail::fit_tail(coarse, feat), fft, lc, rc);
       // Both grids have spacing 2pi/(N h); the coarse one (N/2 points) is the middle half.
