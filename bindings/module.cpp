@@ -8,6 +8,7 @@ void register_dispersion(py::module_& m);
 void register_track(py::module_& m);
 void register_strip_load(py::module_& m);
 void register_thin_layer(py::module_& m);
+void register_vehicle(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "railvib's compiled engine (private: use the railvib package)";
@@ -16,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   register_track(m);
   register_strip_load(m);
   register_thin_layer(m);
+  register_vehicle(m);
 }

@@ -92,6 +92,22 @@ def test_reduced_forces_match_the_direct_solution():
     np.testing.assert_allclose(Q, P * np.exp(-1j * beta[:, None] * m.axle_positions[None]), rtol=1e-9)
 
 
+def test_reduced_forces_of_a_train_of_two_vehicles():
+    # Two vehicle objects (two receptance blocks) and rail coupling between them: the engine's
+    # solve against the direct one of wheel_rail_response, at the table frequencies.
+    tg = rv.TrackGround(rv.presets.track("sheng2004_lighter"), WINKLER)
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3"), rv.presets.vehicle("sheng2004_single_axle")]), tg)
+    c = 45.0
+    table_f = np.geomspace(2.0, 80.0, 7)
+    table = m._unique_rail_receptances(table_f, c)
+    omega = 2 * np.pi * np.concatenate([table_f, -table_f[::2]])
+    Q = m._reduced_forces(omega, c, table_f, table)
+    P = m.wheel_rail_response(omega / (2 * np.pi), c, 1.0).force
+    np.testing.assert_allclose(Q, P * np.exp(-1j * (omega / c)[:, None] * m.axle_positions[None]), rtol=1e-9)
+    with pytest.raises(ValueError, match="non-zero"):
+        m._reduced_forces(np.array([0.0]), c, table_f, table)
+
+
 @pytest.mark.parametrize("kwargs,needle", [
     (dict(frequency=[0.0, 1.0], speed=10.0), "frequency"),
     (dict(frequency=[np.nan], speed=10.0), "frequency"),
@@ -113,18 +129,3 @@ def test_bad_construction():
         rv.TrainModel([rv.presets.vehicle("mk3")], tg)
     with pytest.raises(ValueError, match="track_ground"):
         rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]), WINKLER)
-
-
-def test_rail_receptance_interpolation_is_cubic_in_log_frequency():
-    # Exact (to rounding) for any cubic in ln f, linear on a 2-point grid, clamped at the ends.
-    from railvib.coupling import _interpolate_in_log_frequency as interpolate
-    grid = np.geomspace(1.0, 100.0, 9)
-    cubic = lambda f: (1 + 2j) * np.log(f) ** 3 - 0.5 * np.log(f) + 3.0
-    values = np.stack([cubic(grid), 2 * cubic(grid)], axis=1)
-    f = np.geomspace(1.0, 100.0, 57)
-    out = interpolate(grid, values, f)
-    np.testing.assert_allclose(out[:, 0], cubic(f), rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(out[:, 1], 2 * cubic(f), rtol=1e-12, atol=1e-12)
-    two = interpolate(grid[[0, -1]], values[[0, -1]], np.array([10.0]))
-    np.testing.assert_allclose(two[0], 0.5 * (values[0] + values[-1]))
-    np.testing.assert_allclose(interpolate(grid, values, np.array([0.5, 200.0])), values[[0, -1]])

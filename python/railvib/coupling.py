@@ -30,6 +30,7 @@ from typing import Optional
 
 import numpy as np
 
+from . import _core
 from ._validation import finite_array, finite_number
 from .conventions import TWO_PI
 from .track_ground import TrackGround
@@ -83,30 +84,6 @@ def _excitation_frequencies(frequency) -> np.ndarray:
         raise ValueError("frequency must be non-zero [Hz]: the dynamic wheel-rail forces vanish at 0 Hz "
                          "(a free-floating vehicle has an infinite receptance there)")
     return f
-
-
-def _interpolate_in_log_frequency(grid_frequency, values, frequency) -> np.ndarray:
-    """values (n_grid, k) on increasing grid_frequency [Hz] > 0 at frequency (n,) [Hz]:
-    4-point Lagrange in ln f through the nodes around each point (linear on a 2- or 3-point
-    grid), clamped to the grid's ends; one set of weights for all k columns.
-
-    Cubic, not linear: the rail receptance between axles far apart turns its phase at up to
-    ~1 rad/Hz (waves behind the load, 5-50 Hz at 60 m/s); at 40 points per decade the linear
-    rule was 16 % off there (relative to the point receptance), the cubic 7 %; the band
-    levels of a Mk 3 (25 and 60 m/s, 5-20 m) came within 0.054 dB (linear) and 0.015 dB
-    (cubic) of 320 points per decade. The band integrals average what is left."""
-    x, grid = np.log(frequency), np.log(grid_frequency)
-    x = np.clip(x, grid[0], grid[-1])
-    order = min(4, grid.size)
-    first = np.clip(np.searchsorted(grid, x) - order // 2, 0, grid.size - order)
-    out = np.zeros((x.size, values.shape[1]), dtype=complex)
-    for a in range(order):
-        weight = np.ones(x.size)
-        for b in range(order):
-            if b != a:
-                weight *= (x - grid[first + b]) / (grid[first + a] - grid[first + b])
-        out += weight[:, None] * values[first + a]
-    return out
 
 
 def _solve(coupling: np.ndarray, rhs: np.ndarray) -> np.ndarray:
@@ -199,31 +176,35 @@ class TrainModel:
     def _reduced_forces(self, omega, speed, table_frequency, table_values) -> np.ndarray:
         """Q_l(Omega) = P_l(Omega) exp(-i beta a_l) for a unit harmonic (A = 1), (n, M).
 
-        omega: excitation angular frequencies [rad/s], any sign, |omega| inside the table;
-        the rail receptances at the distinct distances are interpolated (cubic in log f, real
-        and imaginary parts) from ``table_values`` (n_table, n_distances) on the positive
-        ``table_frequency`` [Hz]; the train receptance and the phases exp(-i beta (a_l - a_k))
-        are exact at every omega. Substituting P = Q exp(i beta a) in Eq. 22 gives
-        ``sum_k C_lk exp(-i beta (a_l - a_k)) Q_k = -1``: the fast phase of the roughness along
-        the train drops out of Q, which leaves it smooth in Omega.
+        omega: excitation angular frequencies [rad/s], any sign, non-zero, |omega| inside the
+        table; the rail receptances at the distinct distances are interpolated (4-point
+        Lagrange in ln f, real and imaginary parts) from ``table_values`` (n_table,
+        n_distances) on the positive, increasing ``table_frequency`` [Hz]; the train receptance
+        and the phases are exact at every omega. Substituting P = Q exp(i beta a) in Eq. 22
+        gives Q = -e o C^-1 conj(e) with e_l = exp(-i beta a_l): the fast phase of the
+        roughness along the train drops out of Q. C assembled in the engine
+        (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``), the dense solves batched by
+        LAPACK (faster than Eigen's LU for the 40 x 40 of a 10-coach train).
+
+        Cubic in ln f, not linear: the rail receptance between axles far apart turns its phase
+        at up to ~1 rad/Hz (waves behind the load, 5-50 Hz at 60 m/s); at 40 points per decade
+        the linear rule was 16 % off there (relative to the point receptance), the cubic 7 %;
+        the band levels of a Mk 3 (25 and 60 m/s, 5-20 m) came within 0.054 dB (linear) and
+        0.015 dB (cubic) of 320 points per decade. The band integrals average what is left.
         """
+        omega = np.ascontiguousarray(omega, dtype=float)
         f = omega / TWO_PI
-        rail = _interpolate_in_log_frequency(table_frequency, table_values, np.abs(f))
-        rail = np.where((f < 0)[:, None], np.conj(rail), rail)
-        # C = Sigma_R + Sigma_T + diag(1/k_H), assembled in place (no (n, M, M) temporaries)
-        coupling = rail[:, self._distance_index]
-        start = 0
+        blocks, start = [], 0
         for vehicle, block in self.train._vehicle_receptances(f):
-            n = block.shape[-1]
-            coupling[:, start:start + n, start:start + n] += block
-            start += n
+            blocks.append((start, np.ascontiguousarray(block, dtype=complex)))
+            start += vehicle.number_of_wheelsets
         with np.errstate(divide="ignore"):
             compliance = np.where(np.isinf(self._contact), 0.0, 1.0 / self._contact)
-        diagonal = np.arange(self._positions.size)
-        coupling[:, diagonal, diagonal] += compliance
-        # (C o e e^H) Q = -1 with e_l = exp(-i beta a_l) is diag(e) C diag(conj e) Q = -1, so
-        # Q = -e o C^-1 conj(e): the phases go to the right-hand side, not into the matrix
-        e = np.exp(-1j * (omega / speed)[:, None] * self._positions[None, :])
+        coupling, e = _core.coupling_matrices(
+            omega=omega, speed=float(speed), positions=self._positions, distance_index=self._distance_index,
+            contact_compliance=compliance, blocks=blocks,
+            table_frequency=np.ascontiguousarray(table_frequency, dtype=float),
+            table=np.ascontiguousarray(table_values, dtype=complex))
         return -e * _solve(coupling, np.conj(e))
 
     def predict(self, speed, distances, roughness, **options):

@@ -1,0 +1,78 @@
+// The wheel-rail coupling of a train (cpp/include/railvib/vehicle/wheel_rail_coupling.hpp).
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <Eigen/Core>
+
+#include "numpy_pairs.hpp"
+#include "railvib/vehicle/wheel_rail_coupling.hpp"
+
+namespace py = pybind11;
+using railvib::Complex;
+using railvib::Real;
+using railvib::bindings::length_of;
+using railvib::bindings::RealArray;
+using ComplexArray = py::array_t<Complex, py::array::c_style | py::array::forcecast>;
+using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+
+void register_vehicle(py::module_& m) {
+  m.def(
+      "coupling_matrices",
+      [](const RealArray& omega, Real speed, const RealArray& positions, const IndexArray& distance_index,
+         const RealArray& contact_compliance, const std::vector<std::pair<std::size_t, ComplexArray>>& blocks,
+         const RealArray& table_frequency, const ComplexArray& table) {
+        const std::size_t n = length_of(omega, "omega"), M = length_of(positions, "positions");
+        if (!(std::isfinite(speed) && speed > 0.0)) throw std::invalid_argument("speed [m/s] must be finite and > 0");
+        railvib::vehicle::TrainLayout train;
+        train.positions.assign(positions.data(), positions.data() + M);
+        if (distance_index.ndim() != 2 || static_cast<std::size_t>(distance_index.shape(0)) != M ||
+            static_cast<std::size_t>(distance_index.shape(1)) != M)
+          throw std::invalid_argument("distance_index must be M x M");
+        for (std::size_t q = 0; q < M * M; ++q) {
+          if (distance_index.data()[q] < 0) throw std::invalid_argument("distance_index must be >= 0");
+          train.distance_index.push_back(static_cast<std::size_t>(distance_index.data()[q]));
+        }
+        if (length_of(contact_compliance, "contact_compliance") != M)
+          throw std::invalid_argument("contact_compliance must have one value per axle");
+        train.contact_compliance.assign(contact_compliance.data(), contact_compliance.data() + M);
+        for (const auto& [start, block] : blocks) {
+          if (block.ndim() != 3 || static_cast<std::size_t>(block.shape(0)) != n || block.shape(1) != block.shape(2))
+            throw std::invalid_argument("each vehicle block must be (n_omega, k, k)");
+          train.blocks.push_back({start, static_cast<std::size_t>(block.shape(1)), block.data()});
+        }
+        if (table.ndim() != 2 || static_cast<std::size_t>(table.shape(0)) != length_of(table_frequency, "table_frequency"))
+          throw std::invalid_argument("table must be (n_table_frequency, n_distances)");
+        const std::size_t rows = static_cast<std::size_t>(table.shape(0));
+        if (rows == 0) throw std::invalid_argument("the rail receptance table must not be empty");
+        railvib::vehicle::RailTable rail{{}, table.data(), static_cast<std::size_t>(table.shape(1))};
+        for (std::size_t r = 0; r < rows; ++r) {
+          const Real f = table_frequency.data()[r];
+          if (!(f > 0.0) || (r > 0 && !(f > table_frequency.data()[r - 1])))
+            throw std::invalid_argument("table_frequency must be positive and increasing");
+          rail.log_frequency.push_back(std::log(f));
+        }
+        train.validate(rail.distances);
+        py::array_t<Complex> C({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M), static_cast<py::ssize_t>(M)});
+        py::array_t<Complex> e({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
+        Complex* c_out = C.mutable_data();
+        Complex* e_out = e.mutable_data();
+        const Real* w = omega.data();
+        {
+          py::gil_scoped_release release;
+          using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+          for (std::size_t i = 0; i < n; ++i)
+            railvib::vehicle::coupling_matrix(train, rail, w, i, speed, Eigen::Map<RowMajor>(c_out + i * M * M, M, M),
+                                              Eigen::Map<Eigen::VectorXcd>(e_out + i * M, M));
+        }
+        return py::make_tuple(C, e);
+      },
+      py::arg("omega"), py::arg("speed"), py::arg("positions"), py::arg("distance_index"),
+      py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
+      "(C (n_omega, M, M), e (n_omega, M)): Sigma_T + Sigma_R + diag(1/k_H) and exp(-i Omega a / c) (Eq. 22)");
+}

@@ -1,0 +1,129 @@
+#pragma once
+/// @file wheel_rail_coupling.hpp
+/// @brief The wheel-rail forces of a train for a unit roughness harmonic (paper Eq. 22), at
+/// many excitation frequencies: one small dense solve each.
+///
+/// A roughness harmonic exp(i beta x) at Omega = c beta reaches axle l (at x = a_l + c t) with
+/// the phase e_l^* = exp(i beta a_l). With C = Sigma_T + Sigma_R + diag(1/k_H) (train
+/// receptance, rail receptance in the moving frame, Hertz compliance; all at Omega) the forces
+/// solve C P = -conj(e) (Eq. 22). The spectra use the reduced forces Q_l = P_l e_l, from which
+/// the fast phase of the roughness along the train has dropped out (python/railvib/spectra.py):
+///   Q = -e o C^-1 conj(e),   e_l = exp(-i Omega a_l / c).
+/// Sigma_R(Omega)_lk = w_R(a_l - a_k) is read from a table of the rail receptance at the
+/// distinct axle distances on positive frequencies, interpolated by 4-point Lagrange
+/// polynomials in ln f (conjugated for Omega < 0); Sigma_T is block diagonal (one block per
+/// vehicle, given at every Omega by the caller, which owns the vehicle models).
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "railvib/types.hpp"
+
+namespace railvib::vehicle {
+
+/// @brief The train's layout for the coupling: M axles, their blocks and contacts.
+struct TrainLayout {
+  std::vector<Real> positions;              ///< a_l [m], M of them
+  std::vector<std::size_t> distance_index;  ///< M x M, row-major: column of w_R(a_l - a_k) in the table
+  std::vector<Real> contact_compliance;     ///< 1/k_H [m/N] per axle (0 for a rigid contact)
+  /// A vehicle's wheelsets: axles start .. start + size - 1, its Sigma_W at every Omega from
+  /// `receptance` (n x size x size, row-major), which several blocks may share.
+  struct Block {
+    std::size_t start, size;
+    const Complex* receptance;
+  };
+  std::vector<Block> blocks;
+
+  std::size_t axles() const { return positions.size(); }
+
+  /// @throws std::invalid_argument if the pieces do not fit together
+  void validate(std::size_t distances) const {
+    const std::size_t M = axles();
+    if (M == 0) throw std::invalid_argument("a train needs at least one axle");
+    if (distance_index.size() != M * M) throw std::invalid_argument("distance_index must be M x M");
+    if (contact_compliance.size() != M) throw std::invalid_argument("contact_compliance must have one value per axle");
+    for (std::size_t d : distance_index)
+      if (d >= distances) throw std::invalid_argument("distance_index out of the table's range");
+    for (const Block& b : blocks)
+      if (b.start + b.size > M || !b.receptance) throw std::invalid_argument("a vehicle block lies outside the train");
+  }
+};
+
+/// @brief The rail receptances at the distinct distances on ln f, for interpolation.
+struct RailTable {
+  std::vector<Real> log_frequency;  ///< ln f [Hz] of the rows, increasing
+  const Complex* values;            ///< rows x distances, row-major
+  std::size_t distances;
+};
+
+/// 4-point Lagrange weights in ln f (2 or 3 points on a short table), clamped to its ends:
+/// the first row and the weights of rows first .. first + count - 1.
+inline std::size_t interpolation_weights(const std::vector<Real>& grid, Real x, Real* weight, std::size_t& count) {
+  const std::size_t n = grid.size();
+  count = std::min<std::size_t>(4, n);
+  x = std::clamp(x, grid.front(), grid.back());
+  const std::size_t above = static_cast<std::size_t>(std::upper_bound(grid.begin(), grid.end(), x) - grid.begin());
+  const std::size_t first = std::min(above >= count / 2 ? above - count / 2 : 0, n - count);
+  for (std::size_t a = 0; a < count; ++a) {
+    Real w = 1.0;
+    for (std::size_t b = 0; b < count; ++b)
+      if (b != a) w *= (x - grid[first + b]) / (grid[first + a] - grid[first + b]);
+    weight[a] = w;
+  }
+  return first;
+}
+
+/// @brief C = Sigma_T + Sigma_R + diag(1/k_H) (M x M) and e (M) at node i of omega [rad/s]
+/// (finite, non-zero), speed c > 0 [m/s].
+template <class Matrix, class Vector>
+void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t i, Real speed,
+                     Matrix&& C, Vector&& e) {
+  const std::size_t M = train.axles();
+  if (!(std::isfinite(omega[i]) && omega[i] != 0.0))
+    throw std::invalid_argument("excitation frequencies must be finite and non-zero");
+  Real weight[4];
+  std::size_t count = 0;
+  const std::size_t row = interpolation_weights(rail.log_frequency, std::log(std::abs(omega[i]) / (2.0 * pi)), weight, count);
+  const bool negative = omega[i] < 0.0;
+  for (std::size_t l = 0; l < M; ++l)
+    for (std::size_t k = 0; k < M; ++k) {
+      const std::size_t d = train.distance_index[l * M + k];
+      Complex w = 0.0;
+      for (std::size_t a = 0; a < count; ++a) w += weight[a] * rail.values[(row + a) * rail.distances + d];
+      C(l, k) = negative ? std::conj(w) : w;
+    }
+  for (const auto& b : train.blocks) {
+    const Complex* block = b.receptance + i * b.size * b.size;
+    for (std::size_t l = 0; l < b.size; ++l)
+      for (std::size_t k = 0; k < b.size; ++k) C(b.start + l, b.start + k) += block[l * b.size + k];
+  }
+  for (std::size_t l = 0; l < M; ++l) {
+    C(l, l) += train.contact_compliance[l];
+    e(l) = std::polar(1.0, -omega[i] * train.positions[l] / speed);
+  }
+}
+
+/// @brief Q (n x M, row-major) for excitation angular frequencies omega[i] [rad/s] (any sign,
+/// non-zero) at speed c > 0 [m/s], by one LU per node. (The Python side assembles with
+/// coupling_matrix and solves in batches with LAPACK, faster for long trains.)
+inline void reduced_forces(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t n,
+                           Real speed, Complex* Q) {
+  const std::size_t M = train.axles();
+  Eigen::MatrixXcd C(M, M);
+  Eigen::VectorXcd e(M), x(M);
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
+  for (std::size_t i = 0; i < n; ++i) {
+    coupling_matrix(train, rail, omega, i, speed, C, e);
+    lu.compute(C);
+    x = lu.solve(e.conjugate());
+    for (std::size_t l = 0; l < M; ++l) Q[i * M + l] = -e(l) * x(l);
+  }
+}
+
+}  // namespace railvib::vehicle

@@ -1,0 +1,92 @@
+// The wheel-rail forces of a train (paper Eq. 22): the interpolation of the rail table, one
+// axle against its closed form (Eq. 36), several axles against a direct dense solve.
+#include <cmath>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "check.hpp"
+#include "railvib/vehicle/wheel_rail_coupling.hpp"
+
+using namespace railvib;
+using namespace railvib::vehicle;
+
+TEST(rail_table_interpolation_is_exact_for_cubics_in_log_frequency) {
+  std::vector<Real> grid;
+  for (int r = 0; r < 9; ++r) grid.push_back(std::log(1.0) + r * std::log(100.0) / 8.0);
+  const auto cubic = [](Real x) { return 2.0 * x * x * x - 0.5 * x + 3.0; };
+  for (Real x = grid.front(); x <= grid.back(); x += 0.137) {
+    Real w[4];
+    std::size_t count = 0;
+    const std::size_t first = interpolation_weights(grid, x, w, count);
+    CHECK(count == 4 && first + count <= grid.size());
+    Real sum = 0.0;
+    for (std::size_t a = 0; a < count; ++a) sum += w[a] * cubic(grid[first + a]);
+    CHECK_NEAR(sum, cubic(x), 1e-12);
+  }
+  // clamped at the ends; two points: linear
+  Real w[4];
+  std::size_t count = 0;
+  interpolation_weights(grid, grid.back() + 1.0, w, count);
+  CHECK_NEAR(w[3], 1.0, 1e-15);
+  std::vector<Real> two{0.0, 1.0};
+  interpolation_weights(two, 0.25, w, count);
+  CHECK(count == 2);
+  CHECK_NEAR(w[0], 0.75, 1e-15);
+}
+
+TEST(one_axle_is_the_closed_form) {
+  // Q = -e conj(e) / C = -1 / (sigma_T + sigma_R + 1/k_H) for a single axle (Eq. 36).
+  const Complex sigma_R(2e-9, -1e-9), sigma_T(-3e-9, 4e-10);
+  const Real kH = 2.7e9;
+  std::vector<Complex> table{sigma_R, sigma_R};  // two rows, one distance: constant in f
+  RailTable rail{{std::log(1.0), std::log(100.0)}, table.data(), 1};
+  std::vector<Complex> block{sigma_T, std::conj(sigma_T)};  // at +Omega and -Omega
+  TrainLayout train{{0.0}, {0}, {1.0 / kH}, {{0, 1, block.data()}}};
+  train.validate(1);
+  const Real omega[2] = {2 * pi * 10.0, -2 * pi * 10.0};
+  Complex Q[2];
+  reduced_forces(train, rail, omega, 2, 30.0, Q);
+  CHECK_NEAR(Q[0], -1.0 / (sigma_T + sigma_R + 1.0 / kH), 1e-14);
+  CHECK_NEAR(Q[1], std::conj(Q[0]), 1e-14);
+}
+
+TEST(several_axles_match_a_direct_solve) {
+  // Three axles, two vehicles, arbitrary receptances: Q = -e o C^-1 conj(e).
+  const std::vector<Real> a{9.3, 6.7, -4.0};
+  std::vector<std::size_t> index(9);
+  std::vector<Real> distances;
+  for (std::size_t l = 0; l < 3; ++l)
+    for (std::size_t k = 0; k < 3; ++k) {
+      distances.push_back(a[l] - a[k]);
+      index[l * 3 + k] = l * 3 + k;  // every pair its own column (repeats allowed)
+    }
+  std::vector<Complex> table(2 * 9);
+  for (std::size_t d = 0; d < 9; ++d)
+    table[d] = table[9 + d] = Complex(1e-9 / (1.0 + std::abs(distances[d])), -2e-10 * std::cos(distances[d]));
+  RailTable rail{{std::log(0.5), std::log(500.0)}, table.data(), 9};
+  const Real omega = 2 * pi * 17.0, c = 50.0;
+  std::vector<Complex> first{Complex(-1e-9, 1e-10), Complex(2e-10, 0.0), Complex(2e-10, 0.0), Complex(-1.5e-9, 3e-10)};
+  std::vector<Complex> second{Complex(5e-10, -2e-10)};
+  TrainLayout train{a, index, {1 / 2.1e9, 1 / 2.1e9, 0.0}, {{0, 2, first.data()}, {2, 1, second.data()}}};
+  Complex Q[3];
+  reduced_forces(train, rail, &omega, 1, c, Q);
+  Eigen::Matrix3cd C;
+  Eigen::Vector3cd e;
+  for (int l = 0; l < 3; ++l) {
+    e(l) = std::polar(1.0, -omega * a[l] / c);
+    for (int k = 0; k < 3; ++k) C(l, k) = table[static_cast<std::size_t>(l * 3 + k)];
+  }
+  C.block<2, 2>(0, 0) += Eigen::Map<Eigen::Matrix<Complex, 2, 2, Eigen::RowMajor>>(first.data());
+  C(2, 2) += second[0];
+  C(0, 0) += 1 / 2.1e9;
+  C(1, 1) += 1 / 2.1e9;
+  const Eigen::Vector3cd x = C.partialPivLu().solve(e.conjugate());
+  for (int l = 0; l < 3; ++l) CHECK_NEAR(Q[l], -e(l) * x(l), 1e-12);
+  // a layout that does not fit is refused
+  TrainLayout bad = train;
+  bad.blocks.push_back({2, 2, second.data()});
+  CHECK_THROWS(bad.validate(9));
+  const Real zero = 0.0;
+  CHECK_THROWS(reduced_forces(train, rail, &zero, 1, c, Q));
+}
