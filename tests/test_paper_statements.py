@@ -163,3 +163,240 @@ def test_slab_ground_force_at_radiating_wavenumbers_is_set_by_mass_not_bending()
     assert 0.70 < t_slab < 0.76 and 0.42 < t_heavier < 0.48
     assert abs(transfer(replace(slab, slab_mass=3790.0)) - t_heavier) < 0.03
     assert abs(transfer(replace(slab, slab_bending_stiffness=1.26e7)) / t_slab - 1.0) < 0.01
+
+
+# ---------------------------------------------------------------- figure by figure
+# Statements about Figs. 2-4, 8-11 and 13-19 checked one by one against `railvib paper`
+# (a comparison of every figure with the text); each tolerance from the numbers measured.
+A = 1e-4                                    # 0.1 mm roughness amplitude (Section 5.1)
+
+
+def _db(x):
+    return 20.0 * np.log10(x)
+
+
+def _mk3(track="sheng2004_heavier"):
+    return rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                         rv.TrackGround(rv.presets.track(track), rv.presets.ground("sheng2004")))
+
+
+# ------------------------------------------------------------- single axle, Figs. 2-4 and 8-11
+def test_low_frequency_limits_of_the_contact_displacements():
+    # Paper Eqs. 37-39 and Figs. 3-4: as Omega -> 0, z_W -> z~ and z_R -> 0. Measured (c = 0):
+    # |z_W|/A - 1 = 2.5e-5 at 0.05 Hz; |z_R|/A = 1.9e-5 at 0.05 Hz, 7.7e-5 at 0.1 Hz, the ratio
+    # 4.01 (|z_R| ~ Omega^2, as the force: 0.207 N -> 0.831 N).
+    r = single_axle().wheel_rail_response(np.array([0.05, 0.1]), 0.0, A)
+    zw, zr = np.abs(r.wheel_displacement[:, 0]) / A, np.abs(r.rail_displacement[:, 0]) / A
+    assert abs(zw[0] - 1.0) < 2e-4
+    assert zr[0] < 5e-5
+    assert 3.8 < zr[1] / zr[0] < 4.2
+
+
+def test_wheel_minimum_and_rail_peak_at_the_suspended_mass_resonance():
+    # Paper: "Figs. 2 and 4 indicate a very small peak at 2 Hz, while Fig. 3 shows a local
+    # minimum at this frequency". Measured on this grid (ratio 1.05): |z_R| peaks at 1.91 Hz
+    # (16.6 um, 5.1x its 1.4 Hz value); |z_W| has its minimum at 2.01 Hz (0.913 A), just above
+    # a small maximum at 1.72 Hz (1.084 A). Full-run grid: z_R peak 1.85 Hz, z_W minimum 2.07 Hz.
+    f = np.geomspace(1.4, 2.6, 13)
+    r = single_axle().wheel_rail_response(f, 0.0, A)
+    zw, zr = np.abs(r.wheel_displacement[:, 0]), np.abs(r.rail_displacement[:, 0])
+    assert 1.8 < f[np.argmax(zr)] < 2.0 and zr.max() > 3.0 * zr[0]
+    above = f > 1.8
+    i = np.argmin(zw[above]) + np.argmax(above)
+    assert 1.95 < f[i] < 2.15 and 0 < i < f.size - 1
+    assert zw[i] < 0.95 * A and zw[i] < zw[i - 1] and zw[i] < zw[i + 1]
+
+
+def test_at_the_unsprung_mass_dip_the_wheel_follows_the_profile_and_the_rail_dips():
+    # Paper (after Eq. 40): around sqrt(k1/M_W), P -> 0, z_W -> z~, z_R -> 0; with damping "a
+    # local minimum in the wheel-rail force and a local minimum in the rail displacement at this
+    # frequency" (9.2 Hz in the paper; railvib 7.0 Hz from Table 1, see
+    # test_dip_near_the_unsprung_mass_resonance). Measured: force and |z_R| both minimal at
+    # 7.07 Hz on this grid; there |z_W|/A = 0.9962.
+    f = np.geomspace(5.0, 10.0, 15)
+    r = single_axle().wheel_rail_response(f, 0.0, A)
+    P, zr = np.abs(r.force[:, 0]), np.abs(r.rail_displacement[:, 0])
+    i = np.argmin(P)
+    assert np.argmin(zr) == i and 0 < i < f.size - 1
+    assert abs(abs(r.wheel_displacement[i, 0]) / A - 1.0) < 0.01
+
+
+def test_rail_displacement_peak_near_the_track_modified_cut_on_flattens_with_speed():
+    # Paper Fig. 4: at low speed |z_R| peaks near 16 Hz (track-modified cut-on) and "this peak
+    # is flattened when the vehicle speed increases". Measured (12-24 Hz, ratio 1.07): at 0 m/s
+    # an interior peak at 16.97 Hz, 30.6 um (3.3x the 12 Hz and 1.53x the 24 Hz values); at
+    # 30 m/s 18.9 um at 16.97 Hz (0.62x); at 60 m/s no interior maximum (rises monotonically,
+    # 12.3 um at 16.97 Hz: 0.40x, -7.9 dB).
+    f = np.geomspace(12.0, 24.0, 11)
+    m = single_axle()
+    z = {c: np.abs(m.wheel_rail_response(f, c, A).rail_displacement[:, 0]) for c in (0.0, 30.0, 60.0)}
+    i = np.argmax(z[0.0])
+    assert 15.5 < f[i] < 18.5 and 0 < i < f.size - 1
+    assert z[0.0][i] > 2.5 * z[0.0][0] and z[0.0][i] > 1.3 * z[0.0][-1]
+    assert z[30.0][i] < 0.75 * z[0.0][i]
+    assert z[60.0][i] < 0.5 * z[0.0][i] and np.all(np.diff(z[60.0]) > 0)
+
+
+def test_speed_has_little_effect_on_the_rail_contact_displacement_away_from_the_cut_on():
+    # Paper: "the vehicle speed does not have a significant effect on the displacement of the
+    # wheel-rail contact point on the rail" (Fig. 4). Measured, 30 m/s against 0 m/s: +0.14 to
+    # +1.68 dB at 1-12 Hz, -0.43 to +1.01 dB at 24-100 Hz (the exception is 13-20 Hz, to
+    # -4.4 dB, the flattened cut-on peak above). 60 m/s against 0 m/s: +1.0 to +1.6 dB at
+    # 1-5 Hz but +2.7 dB at 7 Hz and +4.7 dB at 9 Hz (the shallower unsprung-mass dip), and
+    # -0.1 to +1.4 dB at 24-100 Hz.
+    f = np.array([1.0, 2.0, 5.0, 10.0, 12.0, 24.0, 30.0, 40.0, 50.0, 70.0, 100.0])
+    m = single_axle()
+    z0 = np.abs(m.wheel_rail_response(f, 0.0, A).rail_displacement[:, 0])
+    d30 = _db(np.abs(m.wheel_rail_response(f, 30.0, A).rail_displacement[:, 0]) / z0)
+    d60 = _db(np.abs(m.wheel_rail_response(f, 60.0, A).rail_displacement[:, 0]) / z0)
+    assert np.all(np.abs(d30) < 2.2), d30
+    assert np.all(np.abs(d60[f >= 24.0]) < 2.0), d60
+    assert np.all(np.abs(d60[f <= 5.0]) < 2.0), d60
+
+
+def test_speed_has_little_effect_on_the_wheel_rail_force():
+    # Paper 5.1.1 / 5.2.3 / conclusions: the effect of vehicle motion on the force is negligible
+    # at low frequency and, "for a large range of frequency, the vehicle speed has little effect
+    # on the dynamic wheel-rail forces"; the layered ground "is not apparent in the wheel-rail
+    # force". Measured against 0 m/s at 1-70 Hz: 30 m/s within 0.66 dB, 60 m/s within 1.13 dB
+    # (largest at 16-20 Hz); at 0 m/s the force rises monotonically through 12-24 Hz, where
+    # |z_R| has its cut-on peak.
+    f = np.array([1.0, 2.0, 5.0, 10.0, 16.0, 20.0, 30.0, 50.0, 70.0])
+    m = single_axle()
+    p0 = np.abs(m.wheel_rail_response(f, 0.0, A).force[:, 0])
+    assert np.all(np.abs(_db(np.abs(m.wheel_rail_response(f, 30.0, A).force[:, 0]) / p0)) < 1.0)
+    assert np.all(np.abs(_db(np.abs(m.wheel_rail_response(f, 60.0, A).force[:, 0]) / p0)) < 1.5)
+    g = np.geomspace(12.0, 24.0, 11)
+    assert np.all(np.diff(np.abs(m.wheel_rail_response(g, 0.0, A).force[:, 0])) > 0)
+
+
+def test_broad_force_maximum_moves_down_and_decreases_with_speed():
+    # Paper Fig. 2: "As the travelling speed increases, this frequency decreases slightly and
+    # the maximum wheel-rail force decreases." Measured (60-100 Hz, ratio 1.026): 58.3 kN at
+    # 83.6 Hz (0 m/s), 56.3 kN at 81.5 Hz (30 m/s), 53.5 kN at 77.5 Hz (60 m/s).
+    f = np.geomspace(60.0, 100.0, 21)
+    m = single_axle()
+    P = {c: np.abs(m.wheel_rail_response(f, c, A).force[:, 0]) for c in (0.0, 30.0, 60.0)}
+    peak = {c: f[np.argmax(p)] for c, p in P.items()}
+    top = {c: p.max() for c, p in P.items()}
+    assert top[0.0] > 1.02 * top[30.0] and top[30.0] > 1.02 * top[60.0]
+    assert peak[60.0] < peak[30.0] <= peak[0.0] and 80.0 < peak[0.0] < 87.0
+    assert 75.0 < peak[60.0] < 80.0
+
+
+def test_heavier_track_force_and_wheelset_displacement_at_60_m_s():
+    # Paper Figs. 8-9 (60 m/s): heavier track "slightly less" force below 67 Hz, "much greater"
+    # above; the wheelset displacement greater on the heavier track above 67 Hz. railvib at
+    # 60 m/s: within +-0.23 dB up to 40 Hz, 0.35-1.39 dB less at 50-76 Hz, crossing at 78 Hz
+    # (not 67; 68-74 Hz at 0 m/s), +0.42 dB at 80, +2.08 at 85, +5.4 to +7.4 dB at 90-100 Hz.
+    # The wheelset displacement ratio equals the force ratio (z_W = -sigma_T P, sigma_T of the
+    # vehicle alone).
+    f = np.array([20.0, 30.0, 40.0, 50.0, 60.0, 67.0, 70.0, 76.0, 80.0, 85.0, 90.0, 100.0])
+    rl = single_axle("sheng2004_lighter").wheel_rail_response(f, 60.0, A)
+    rh = single_axle("sheng2004_heavier").wheel_rail_response(f, 60.0, A)
+    force = _db(np.abs(rh.force[:, 0]) / np.abs(rl.force[:, 0]))
+    wheel = _db(np.abs(rh.wheel_displacement[:, 0]) / np.abs(rl.wheel_displacement[:, 0]))
+    np.testing.assert_allclose(wheel, force, atol=1e-6)
+    assert np.all(np.abs(force[f <= 40.0]) < 0.4)
+    assert np.all(force[(f >= 50.0) & (f <= 76.0)] < -0.2)
+    assert np.all(force[f >= 80.0] > 0.2) and np.all(force[f >= 90.0] > 4.0)
+
+
+def test_heavier_track_gives_less_maximum_displacement_up_to_about_85_hz():
+    # Paper Figs. 10-11 (60 m/s): "the heavier track produces less vibration for frequencies
+    # below 85 Hz". railvib (maximum over |x| <= 60 m, times the coupled force): ground
+    # centreline (Fig. 11) heavier lower by 0.6-4.9 dB from 10 to 82 Hz, crossing at 84 Hz
+    # (+0.02 dB), higher by 0.9-4.4 dB at 86-100 Hz; rail (Fig. 10) crossing at 89-90 Hz
+    # (-0.72 dB at 88, +0.12 at 90) with a +0.4 dB exception near 40 Hz. Below 8 Hz railvib has
+    # the heavier track HIGHER (Fig. 11: +0.86, +1.70, +3.95 dB at 2, 4, 6 Hz; its softer
+    # ballast), which the paper's "below 85 Hz" does not allow: pinned as an open difference.
+    f = np.array([2.0, 4.0, 6.0, 10.0, 20.0, 60.0, 80.0, 82.0, 88.0, 90.0, 95.0, 100.0])
+    out = {}
+    for track in ("sheng2004_lighter", "sheng2004_heavier"):
+        m = single_axle(track)
+        P = np.abs(m.wheel_rail_response(f, 60.0, A).force[:, 0])
+        tg = m.track_ground
+        out[track] = (P * tg.maximum_ground_receptance(f, 60.0, 60.0, tolerance=TOLERANCE),
+                      P * tg.maximum_rail_receptance(f, 60.0, 60.0, tolerance=TOLERANCE))
+    ground = _db(out["sheng2004_heavier"][0] / out["sheng2004_lighter"][0])
+    rail = _db(out["sheng2004_heavier"][1] / out["sheng2004_lighter"][1])
+    assert np.all(ground[(f >= 10.0) & (f <= 82.0)] < -0.3), ground
+    assert np.all(ground[f >= 88.0] > 1.0), ground
+    assert np.all(ground[f <= 6.0] > 0.4), ground                     # differs from the paper
+    assert np.all(rail[(f >= 10.0) & (f <= 88.0) & (f != 40.0)] < -0.3), rail
+    assert np.all(rail[f >= 95.0] > 1.0), rail
+
+
+# ---------------------------------------------------------------- Mk 3 coach, Figs. 13-19
+@pytest.fixture(scope="module")
+def rough():
+    return rv.roughness.preset("combined_default")
+
+
+def test_quasistatic_dominance_limit_rises_with_speed_at_10_m(rough):
+    # Paper Fig. 19 (heavier track, 10 m): the upper limit of quasi-static dominance "is
+    # slightly increased, from 3.2 Hz for 25 m/s to 6 Hz for 83 m/s". railvib (one-third
+    # octaves from 1 Hz): 1.25 Hz at 25 m/s, 3.15 Hz at 60 m/s, 4.0 Hz at 83 m/s. Rising as the
+    # paper says; lower by about two bands (roughness-dependent, see
+    # test_quasistatic_dominance_limits_at_60_m_s). Margins between QS and dynamic at the
+    # limits are >= 4 dB (e.g. 83 m/s: 73.7 vs 67.4 dB at 4 Hz, 69.6 vs 74.0 dB at 5 Hz).
+    limits = []
+    for c in (25.0, 60.0, 83.0):
+        p = _mk3().predict(speed=c, distances=[10.0], roughness=rough, bands=rv.ThirdOctaveBands(1.0, 8.0))
+        limits.append(float(_crossover(p, 0)))
+    assert limits == [1.25, 3.15, 4.0], limits
+
+
+def test_speed_affects_the_low_range_more_than_the_middle_range(rough):
+    # Paper 5.2.3 / conclusions: the speed "has a greater effect on the response level for this
+    # low frequency range"; above it "the total response level is not so sensitive to the
+    # speed". Measured, total level at 10 m, heavier track, 83 m/s minus 25 m/s: mean +21.6 dB
+    # (min +15.1) in the 1.6-5 Hz bands, mean +6.9 dB (max +11.8) in 6.3-20 Hz.
+    p25, p83 = (_mk3().predict(speed=c, distances=[10.0], roughness=rough,
+                               bands=rv.ThirdOctaveBands(1.6, 20.0)) for c in (25.0, 83.0))
+    b = p25.band_nominal
+    d = p83.level_total[0] - p25.level_total[0]
+    low, middle = d[b <= 5.0], d[b >= 6.3]
+    assert low.mean() > middle.mean() + 10.0
+    assert low.min() > 12.0 and middle.mean() < 10.0
+
+
+def test_attenuation_with_distance_is_smallest_in_the_middle_range(rough):
+    # Paper 5.2.1 (Figs. 13-15): the middle range has "smaller attenuation rate than in the low
+    # and the upper frequency ranges"; a "strong rise in the total response level is observed
+    # around the track-modified cut-on frequency". railvib, heavier track, 60 m/s, total level
+    # 5 m minus 20 m, band means: 1.6-5 Hz 19.2 dB, 6.3-20 Hz 12.8 dB, 25-80 Hz 18.3 dB (the
+    # paper's "much greater" low-range attenuation is NOT reproduced: low ~ upper, because the
+    # dynamic part, stronger with this roughness, fills in the low range at 20 m). Rise of the
+    # 10 m total from 6.3 to 16 Hz: +34.5 dB (+26.5 dB at 5 m, +31.9 dB at 20 m).
+    p = _mk3().predict(speed=60.0, distances=[5.0, 10.0, 20.0], roughness=rough,
+                       bands=rv.ThirdOctaveBands(1.6, 80.0))
+    b = p.band_nominal
+    a = p.level_total[0] - p.level_total[2]
+    low, middle, upper = a[b <= 5.0].mean(), a[(b >= 6.3) & (b <= 20.0)].mean(), a[b >= 25.0].mean()
+    assert middle < low - 4.0 and middle < upper - 4.0
+    assert abs(low - upper) < 3.0                                    # differs from the paper
+    for receiver in range(3):
+        assert p.level_total[receiver][b == 16.0][0] - p.level_total[receiver][b == 6.3][0] > 20.0
+
+
+def test_tracks_in_the_upper_range_at_10_m(rough):
+    # Paper 5.2.2 (Figs. 16-18): the heavier track "only gives a little reduction in vibration
+    # level in the upper frequency range"; "for frequencies higher than 40 Hz, the response
+    # levels for the three tracks are close to each other"; the slab "may raise the level due
+    # to the increased dynamic wheel-rail forces" at high frequency. railvib, 60 m/s, 10 m,
+    # 20-80 Hz: heavier minus lighter -1.0 to -4.3 dB (mean -2.6); at 40-100 Hz the three
+    # totals lie within 7.5 dB (63 Hz: slab 109.6, lighter 104.6, heavier 102.1 dB); slab minus
+    # heavier +3.4 to +7.5 dB at 40-80 Hz.
+    p = {t: _mk3(t).predict(speed=60.0, distances=[10.0], roughness=rough,
+                            bands=rv.ThirdOctaveBands(20.0, 100.0)).level_total[0]
+         for t in ("sheng2004_lighter", "sheng2004_heavier", "sheng2004_slab")}
+    b = rv.ThirdOctaveBands(20.0, 100.0).nominal
+    hl = p["sheng2004_heavier"] - p["sheng2004_lighter"]
+    upper = b <= 80.0
+    assert np.all(hl[upper] < 0.0) and np.all(hl[upper] > -5.0) and -3.5 < hl[upper].mean() < -1.5
+    high = b >= 40.0
+    spread = np.ptp(np.vstack([v[high] for v in p.values()]), axis=0)
+    assert np.all(spread < 9.0), spread
+    sh = (p["sheng2004_slab"] - p["sheng2004_heavier"])[(b >= 40.0) & (b <= 80.0)]
+    assert np.all(sh > 2.0), sh

@@ -67,6 +67,9 @@ def _plot(path: Path, frequency, columns: dict, title: str, ylabel: str, kind: s
             ax.loglog(frequency, values, label=label)
         else:
             ax.semilogx(frequency, values, label=label, marker="o" if "quasi" in label else "+", ms=4)
+    if kind != "log":  # levels: an 80 dB window under the highest, as the paper's plots
+        top = max(float(np.nanmax(np.asarray(v, dtype=float))) for v in columns.values())
+        ax.set_ylim(top - 80.0, top + 5.0)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
