@@ -174,7 +174,7 @@ def _show_text(name: str) -> str:
         from .roughness import preset
         spectrum = preset(name)
         wavelengths = spectrum.band_wavelengths()
-        header += [f'As one-third-octave band levels, which reproduce the preset\'s band levels exactly',
+        header += ['As one-third-octave band levels, which reproduce the preset\'s band levels exactly',
                    f'(`preset = "{name}"` instead of these two keys keeps the exact spectrum).']
         document = {"roughness": {"wavelengths": [float(w) for w in wavelengths],
                                   "levels": [round(float(v), 3) for v in spectrum.band_levels(wavelengths)]}}

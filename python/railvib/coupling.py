@@ -26,7 +26,6 @@ at ``f``. Frequency 0 is rejected (a free-floating vehicle has an infinite recep
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 import numpy as np
 
