@@ -10,7 +10,8 @@ Measured in one run, side by side:
   all cores (the table's nodes are always built on all of them);
 - from disk: a new process reading the table saved by the cold run, one core;
 - in process, the table in memory: one core (threads=1) and all cores;
-- growth: 10 coaches against 1, one core, table in memory;
+- growth: 10 coaches against 1, one core, table in memory (the blocks the longer train reads
+  built by an untimed run first);
 - the twin ("straightforward numpy"): the same force and sum steps without the structure -
   the forces solved node by node (one np.linalg.solve per node, a Python loop), |S|^2
   summed per node and per receiver - on the first coarse frequencies, against railvib's
@@ -140,6 +141,8 @@ def main():
     walls = {}
     for coaches in args.coaches:
         model = build(coaches, args.stand_in_rail)
+        if coaches != 1:  # a longer train reads k_G table blocks the coach did not: build them first
+            _timed(model, args.speed, distances, rough, bands, None)
         for threads in ((1, None) if coaches == 1 else (1,)):
             p, wall, timing = _timed(model, args.speed, distances, rough, bands, threads)
             walls[(coaches, threads)] = wall
