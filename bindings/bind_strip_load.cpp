@@ -90,10 +90,10 @@ void register_strip_load(py::module_& m) {
 
   py::class_<TabulatedGroundUnderTrack, GroundUnderTrack, std::shared_ptr<TabulatedGroundUnderTrack>>(
       m, "TabulatedGroundUnderTrack")
-      .def(py::init<std::shared_ptr<const LayeredGroundUnderTrack>, Real, Real, Real, Real, Real, Real>(),
-           py::arg("exact"), py::arg("wavenumber_ratio"), py::arg("omega_ratio"), py::arg("wavenumber_min"), py::arg("wavenumber_max"), py::arg("omega_min"),
-           py::arg("omega_max"), "k_G tabulated on geometric (beta [rad/m], omega [rad/s]) grids for moving loads")
-      .def_property_readonly("wavenumber_nodes", &TabulatedGroundUnderTrack::wavenumber_nodes)
+      .def(py::init<std::shared_ptr<const LayeredGroundUnderTrack>, std::vector<Real>, Real, Real, Real>(),
+           py::arg("exact"), py::arg("slowness"), py::arg("omega_ratio"), py::arg("omega_min"), py::arg("omega_max"),
+           "H = 1/k_G tabulated on slowness nodes s = beta/omega [s/m] x geometric omega rows [rad/s], for moving loads")
+      .def_property_readonly("slowness_nodes", &TabulatedGroundUnderTrack::slowness_nodes)
       .def_property_readonly("frequency_nodes", &TabulatedGroundUnderTrack::frequency_nodes)
       .def_property_readonly("nodes_built", &TabulatedGroundUnderTrack::nodes_built)
       .def_property_readonly("block_count", &TabulatedGroundUnderTrack::block_count)

@@ -31,7 +31,7 @@ def test_saved_nodes_are_loaded_by_the_next_table_unchanged(folder):
     built = first.nodes_built
     assert built > 0
     cache.save()
-    name = cache.key(ground, 1.05, 1e-5, 1.025, 1.0 + 0.1 / 12, strip_load.TABLE_RANGE)
+    name = strip_load._table_key(ground, 1.05, 1e-5, 1.025, 1.0 + 0.1 / 12)
     assert (folder / f"kG-{name}.npz").is_file()
     second = _fresh_table(ground, 1.05)
     assert second.nodes_built == built            # loaded, nothing computed
@@ -56,7 +56,7 @@ def test_the_key_holds_everything_the_nodes_depend_on():
 
 def test_a_corrupt_file_is_ignored_with_a_warning_and_replaced(folder):
     ground = rv.presets.ground("sheng2004")
-    name = cache.key(ground, 1.07, 1e-5, 1.025, 1.0 + 0.1 / 12, strip_load.TABLE_RANGE)
+    name = strip_load._table_key(ground, 1.07, 1e-5, 1.025, 1.0 + 0.1 / 12)
     (folder / f"kG-{name}.npz").write_bytes(b"not a numpy file")
     with pytest.warns(RuntimeWarning, match="ignoring the k_G cache file"):
         table = _fresh_table(ground, 1.07)

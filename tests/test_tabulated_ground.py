@@ -23,28 +23,31 @@ def lighter_on_table2():
 
 def test_interpolation_error_between_nodes(table):
     # Probes midway between nodes in both directions (the worst place for cubic Lagrange
-    # interpolation), errors of H relative to the largest |H| of each stencil: 1.3e-3 was
-    # measured with 400 probes over 1-200 Hz; a scan of every mid-cell point of 50 rows
-    # found 1.9e-3 off the Rayleigh ridge (the ridge: the next test). Bound 3e-3.
-    assert table.interpolation_error(2 * np.pi * 1.0, 2 * np.pi * 200.0, 400) <= 3e-3
+    # interpolation), errors of H relative to the largest |H| of each stencil: 4.8e-3 was
+    # measured with 400 probes over 1-200 Hz (some on the ridge of the fundamental mode); a
+    # scan of every mid-cell point of 60 rows found 1.4e-3 off the ridges and 5.6e-3 on them
+    # (the ridge: the next test). Bound 1e-2.
+    assert table.interpolation_error(2 * np.pi * 1.0, 2 * np.pi * 200.0, 400) <= 1e-2
 
 
 def test_interpolation_on_the_rayleigh_ridge_and_what_the_track_sees():
-    # At beta = omega / c_R (c_R = 77.2 m/s, the layer's Rayleigh wave at high frequency) H has
-    # a branch-type peak about eta/2 wide: the cubic rule on nodes 1.7 % apart errs by up to
-    # 0.7 % of the local |H| there (measured, mid-cell points 100-250 Hz; 2.2 % with the
-    # earlier 2.5 %), the worst of the table. What the track sees is K_R: within 3e-6 of the
-    # exact ground's at these points (7.8e-4 at worst over the table). Bounds 1.5 % and 2e-3.
+    # At s = beta/omega = 1/c_R (c_R = 77.2 m/s, the layer's Rayleigh wave at high frequency) H
+    # has a branch-type peak about eta/2 wide, the sharpest feature of the table: at the
+    # mid-cell points around it, 100-250 Hz, the cubic rule errs by up to 0.6 % of the local
+    # |H| (measured; 2.2 % with the earlier (beta, omega) grid). What the track sees is K_R:
+    # within 2.8e-4 of the exact ground's at worst over the table. Bounds 1.5 % and 2e-3.
     ground = rv.presets.ground("sheng2004")
     exact = rv.ground_under_track(ground, HALF_WIDTH, tolerance=1e-5)
     table = rv.ground_under_track(ground, HALF_WIDTH, tabulated=True)
     engine = rv.TrackGround(rv.presets.track("sheng2004_heavier"), ground)._engine
-    r_b, r_w = 1.0 + 0.1 / 6, 1.0 + 0.1 / 8     # the table's ratios for this ground (eta = 0.1)
-    b_min, w_min = rv.strip_load.TABLE_RANGE["wavenumber_min"], rv.strip_load.TABLE_RANGE["omega_min"]
+    slowness = np.array(rv.strip_load._slowness_nodes(ground, 1.0 + 0.1 / 6))  # the table's nodes (eta = 0.1)
+    assert slowness.size == table.slowness_nodes
+    r_w, w_min = 1.0 + 0.1 / 8, rv.strip_load.TABLE_RANGE["omega_min"]
+    ridge = np.searchsorted(slowness, 1.0 / 77.2)
+    middles = np.sqrt(slowness[ridge - 6:ridge + 6] * slowness[ridge - 5:ridge + 7])
     for f in (100.0, 160.0, 250.0):
         omega = w_min * r_w ** (np.floor(np.log(2 * np.pi * f / w_min) / np.log(r_w)) + 0.5)
-        m = np.round(np.log(omega / 77.2 / b_min) / np.log(r_b)) + np.arange(-6, 6)
-        beta = b_min * r_b ** (m + 0.5)
+        beta = middles * omega
         w = np.full(beta.size, omega)
         h_exact = exact.displacement(beta=beta, omega=w, y=0.0)
         h_table = table.displacement(beta=np.append(beta, 1.0), omega=np.append(w, 1.001 * omega), y=0.0)[:-1]
@@ -58,12 +61,13 @@ def test_interpolation_on_the_rayleigh_ridge_and_what_the_track_sees():
 def test_table_symmetries_and_fallbacks(table):
     # the table's own exact ground runs at tolerance 1e-5 (railvib.strip_load.ground_under_track)
     exact = rv.ground_under_track(rv.presets.ground("sheng2004"), HALF_WIDTH, tolerance=1e-5)
-    beta = np.array([0.3, -0.3, 0.3, 5e-6, 150.0, 0.7])
-    omega = 2 * np.pi * np.array([12.0, 12.0, -12.0, 8.0, 40.0, 5e-5])
+    beta = np.array([0.3, -0.3, 0.3, 1e-9, 2.0, 0.7])
+    omega = 2 * np.pi * np.array([12.0, 12.0, -12.0, 8.0, 2000.0, 5e-5])
     k = table.stiffness(beta=beta, omega=omega)
     # even in beta, conjugate in omega: exactly, the same table nodes are read
     assert k[1] == k[0] and k[2] == np.conj(k[0])
-    # outside the table (|beta| < 1e-5, |beta| > 100, f < 1e-4 Hz) the exact ground answers
+    # outside the table (beta/omega below 1e-5 rad/m / 1 kHz, f > 1 kHz, f < 1e-4 Hz) the
+    # exact ground answers
     assert np.array_equal(k[3:], exact.stiffness(beta=beta[3:], omega=omega[3:]))
     # a batch at one frequency (a stationary load) is exact
     same = np.full(3, 2 * np.pi * 16.0)
@@ -129,8 +133,8 @@ def test_nodes_are_built_in_lazy_blocks_where_read():
 def test_interpolation_at_the_low_ends_of_the_table(table):
     # Every moving-load line samples beside beta = Omega/c, where omega = Omega - beta c is
     # tiny, and fine grids sample beside beta = 0: those pairs are interpolated from the table
-    # down to 1e-4 Hz and 1e-5 rad/m. Against the exact ground there: 1e-3 as in the
-    # mid-range test (the ground is nearly static; the geometric grid resolves it alike).
+    # down to 1e-4 Hz and beta/omega = 1e-5 rad/m / 1 kHz. Against the exact ground there:
+    # 1e-3 as in the mid-range test (the ground is nearly static there, and smooth in ln s).
     exact = rv.ground_under_track(rv.presets.ground("sheng2004"), HALF_WIDTH, tolerance=1e-5)
     beta = np.array([0.05, 0.2, 1.3, 2e-5, 3e-4, 4e-3])
     omega = 2 * np.pi * np.array([3e-4, -2e-3, 0.02, 7.0, -30.0, 0.7])

@@ -157,9 +157,9 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
 
     A WinklerFoundation gives ``_core.WinklerFoundation(stiffness, damping)``; a LayeredGround
     gives ``_core.LayeredGroundUnderTrack(ground, half_width, tolerance)``, or with
-    ``tabulated=True`` a ``_core.TabulatedGroundUnderTrack`` around it: k_G tabulated on
-    geometric (beta, omega) grids of ratios 1 + eta_min/6 and 1 + eta_min/8 (eta_min the
-    smallest loss factor of the ground) for moving loads, where every wavenumber has its own
+    ``tabulated=True`` a ``_core.TabulatedGroundUnderTrack`` around it: H = 1/k_G tabulated
+    on slowness (beta/omega) and omega nodes of ratios 1 + eta_min/6 and 1 + eta_min/8
+    (eta_min the smallest loss factor of the ground) for moving loads, where every wavenumber has its own
     frequency (``cpp/include/railvib/ground/tabulated_ground_under_track.hpp``), one table
     shared by every caller with the same ground and half-width. All offer
     ``stiffness(beta, omega)`` [N/m^2] and ``displacement(beta, omega, y)`` [m^2/N] at pairs
@@ -173,25 +173,27 @@ def ground_under_track(ground: Ground, half_width: Optional[float] = None, toler
         return _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=b, tolerance=tolerance)
     materials = list(ground.layers) + ([ground.halfspace] if ground.halfspace is not None else [])
     loss = min(m.loss_factor for m in materials)
-    # Features of H = 1/k_G are about eta wide in ln(beta) and, for dispersive guided modes,
-    # down to about eta/2 in ln(omega) (tabulated_ground_under_track.hpp), but the sharpest is
-    # the ridge beta = omega / c_R (the layer's Rayleigh wave, a branch-type peak, narrow in
-    # beta): six nodes per eta in beta, four per eta/2 in omega. For the Table 2 ground
-    # (eta = 0.1), at points midway between nodes over 1-400 Hz: H within 2e-3 of the local
-    # |H| off the ridge and 7.3e-3 on it; K_R within 7.8e-4 (heavier track) and 4.7e-4 (slab)
-    # of the exact ground's (tests/test_tabulated_ground.py). Ratios eta/4 and eta/12, the
-    # same number of nodes, gave 2.2e-2 on the ridge and 1.2e-3 in K_R.
-    # The ratios are clamped so that a very light damping cannot make the table explode; the
-    # error is then larger, and interpolation_error says so.
-    wavenumber_ratio = 1.0 + min(max(loss / 6.0, 0.005), 0.05)
+    # Nodes in slowness s = beta/omega and in omega (tabulated_ground_under_track.hpp): the
+    # features of H = 1/k_G sit at fixed slownesses (the modes, the branch points, the Rayleigh
+    # ridge s = 1/c_R), and move slowly with omega where the modes disperse: a mode's ridge is a
+    # branch-type peak about eta/2 wide in ln s (and down to about eta/2 in ln omega): six
+    # nodes per eta in s over the band of the ground's waves (COARSE_RATIO outside it), four
+    # per eta/2 in omega. For the Table 2 ground (eta = 0.1), at every point midway between
+    # nodes of 60 rows over 0.3-400 Hz: H within 1.4e-3 of the local |H| off the ridge and
+    # 5.6e-3 on it (eta/4 in s: 2.2e-2 on the ridge); K_R within 2.8e-4 (heavier track) and
+    # 2.3e-4 (slab) of the exact ground's (tests/test_tabulated_ground.py). The (beta, omega)
+    # grid before it (the same ratios) gave 7.3e-3 and 7.8e-4 with 1.8x the nodes built for a
+    # Mk 3 prediction. The ratios are clamped so that a very light damping cannot make the
+    # table explode; the error is then larger, and interpolation_error says so.
+    slowness_ratio = 1.0 + min(max(loss / 6.0, 0.005), 0.05)
     omega_ratio = 1.0 + min(max(loss / 8.0, 0.002), 0.02)
     # The table's nodes need not be more accurate than its interpolation (>= 3e-4 between
     # nodes): 1e-5 keeps them well below it and makes the nodes cheaper.
-    return _shared_table(ground, b, max(tolerance, 1e-5), wavenumber_ratio, omega_ratio)
+    return _shared_table(ground, b, max(tolerance, 1e-5), slowness_ratio, omega_ratio)
 
 
 @functools.lru_cache(maxsize=8)
-def _shared_table(ground, half_width, tolerance, wavenumber_ratio, omega_ratio):
+def _shared_table(ground, half_width, tolerance, slowness_ratio, omega_ratio):
     """One table per (ground, half-width, grid): k_G depends on nothing else (not on the track,
     the speed or the load frequency), so every TrackGround on the same ground and contact width
     shares the nodes already built. The table is thread-safe; a LayeredGround is frozen and
@@ -199,11 +201,46 @@ def _shared_table(ground, half_width, tolerance, wavenumber_ratio, omega_ratio):
     (:mod:`railvib.ground_table_cache`)."""
     from . import ground_table_cache
     exact = _core.LayeredGroundUnderTrack(ground=ground._engine, half_width=half_width, tolerance=tolerance)
-    table = _core.TabulatedGroundUnderTrack(exact=exact, wavenumber_ratio=wavenumber_ratio, omega_ratio=omega_ratio,
-                                            **TABLE_RANGE)
-    ground_table_cache.attach(table, ground_table_cache.key(ground, half_width, tolerance, wavenumber_ratio,
-                                                            omega_ratio, TABLE_RANGE))
+    slowness = _slowness_nodes(ground, slowness_ratio)
+    table = _core.TabulatedGroundUnderTrack(exact=exact, slowness=slowness, omega_ratio=omega_ratio,
+                                            omega_min=TABLE_RANGE["omega_min"], omega_max=TABLE_RANGE["omega_max"])
+    ground_table_cache.attach(table, _table_key(ground, half_width, tolerance, slowness_ratio, omega_ratio))
     return table
+
+
+def _table_key(ground, half_width, tolerance, slowness_ratio, omega_ratio) -> str:
+    """The disk-cache key of a table (railvib.ground_table_cache.key of all it depends on)."""
+    from . import ground_table_cache
+    return ground_table_cache.key(ground, half_width, tolerance, slowness_ratio, omega_ratio,
+                                  dict(TABLE_RANGE, coarse_ratio=COARSE_RATIO))
+
+
+#: Ratio of the slowness nodes outside the band of the ground's waves (module text below).
+COARSE_RATIO = 1.2
+
+
+def _slowness_nodes(ground, fine_ratio: float) -> list:
+    """Slowness nodes s = beta / omega [s/m] of the k_G table: ratio ``fine_ratio`` over the
+    band of the ground's waves, [0.5 / c_fast, 2 / c_slow] (c_fast the largest P-wave speed,
+    c_slow the smallest Rayleigh speed: every guided mode, branch point and the Rayleigh ridge
+    lie inside at every frequency), COARSE_RATIO outside it, where H is smooth in ln s (below:
+    beta far under every wavenumber of the ground, H ~ H(0) + O(beta^2); above: the quasi-static
+    ground, varying on the scales 1/b and 1/h), from TABLE_RANGE's wavenumber_min/omega_max to
+    wavenumber_max/omega_min."""
+    materials = list(ground.layers) + ([ground.halfspace] if ground.halfspace is not None else [])
+    fast = max(m.p_wave_speed for m in materials)
+    slow = min(m.rayleigh_wave_speed for m in materials)
+    lowest = TABLE_RANGE["wavenumber_min"] / TABLE_RANGE["omega_max"]
+    highest = TABLE_RANGE["wavenumber_max"] / TABLE_RANGE["omega_min"]
+    band = (0.5 / fast, 2.0 / slow)
+
+    def geometric(start, stop, ratio):
+        count = max(1, int(np.ceil(np.log(stop / start) / np.log(ratio))))
+        return np.geomspace(start, stop, count + 1)
+
+    nodes = np.concatenate([geometric(lowest, band[0], COARSE_RATIO)[:-1], geometric(*band, fine_ratio)[:-1],
+                            geometric(band[1], highest, COARSE_RATIO)])
+    return [float(v) for v in nodes]
 
 
 # The (beta, omega) range of the moving-load table: wavenumbers from 1e-5 rad/m to 100 rad/m

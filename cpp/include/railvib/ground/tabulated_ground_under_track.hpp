@@ -10,9 +10,10 @@
 /// (beta, omega) serves every line, every load frequency and every speed.
 ///
 /// The grid. The centreline displacement H = H(beta, 0, omega) = 1/k_G (even in beta;
-/// conjugate in omega) is stored on beta_m = beta_min r_b^m (m = 0..M) and omega_j =
-/// omega_min r_w^j (j = 0..J), geometric ratios r_b, r_w, interpolated by 4x4-point Lagrange
-/// polynomials in (ln beta, ln omega), and k_G = 1 / H_interpolated.
+/// conjugate in omega) is stored at the slownesses s_m = beta / omega (m = 0..M, given by the
+/// caller, increasing) of the rows omega_j = omega_min r_w^j (j = 0..J), node (m, j) at
+/// beta = s_m omega_j; it is interpolated by 4x4-point Lagrange polynomials in (ln s,
+/// ln omega), and k_G = 1 / H_interpolated.
 ///
 /// Why H and not k_G. H is the integral of G across the width: bounded, and smooth on the
 /// scale the damping sets. k_G = 1/H has near-poles where H passes close to zero (the
@@ -22,27 +23,29 @@
 /// Interpolating H keeps the error small against the neighbourhood's |H|; where |H| is
 /// small, k_G is huge and in series with a ballast or pad spring hardly matters.
 ///
-/// Geometric spacing is what the ground needs: with hysteretic damping eta the
-/// features of H (the guided modes of the layers smeared across the track width, the
-/// cut-ons) have a width proportional to where they are, about eta beta (c / c_g) in beta at
-/// fixed omega and about eta omega (c_g / c) in omega at fixed beta, c and c_g the phase and
-/// group speeds of the mode. A dispersive mode (c_g < c) is therefore narrower in omega:
-/// for the Table 2 ground measured about 5 % wide at 37 Hz, beta = 1.65 rad/m (half of
-/// eta). Hence r_w is finer than r_b (python/railvib/strip_load.py chooses them).
+/// Why slowness. The features of H are the ground's waves smeared across the track width:
+/// ridges at the slownesses of its guided modes, branch points and Rayleigh waves, each
+/// about eta/2 wide in ln s with hysteretic damping eta, all inside a band [1/c_fast,
+/// 1/c_slow] of slownesses, and moving with omega only as the modes disperse (a dispersive
+/// mode is down to about eta/2 wide in ln omega: 5 % at 37 Hz for the Table 2 ground).
+/// Outside that band H is smooth in ln s: far below it beta is far under every wavenumber
+/// of the ground (H = H(0) + O(beta^2)), far above it the ground is quasi-static and H varies
+/// on the scales of the track width and the layers. So the caller (python/railvib/
+/// strip_load.py) puts fine nodes across the band and coarse ones outside; on a grid in
+/// (beta, omega) the band sweeps across beta with omega and every beta needs fine nodes.
+/// And the samples of a moving-load line, (beta, Omega - beta c), crowd into few slownesses
+/// (s -> 1/c as |beta| grows), so they share nodes: a Mk 3 prediction at 60 m/s builds 182k
+/// nodes, where the (beta, omega) grid with the same ratios built 336k.
 ///
-/// Lazy blocks. The nodes are built in blocks of `block` consecutive wavenumbers of one row
-/// when an interpolation stencil first reads them, on every core, and kept. A moving-load
-/// line crosses each row omega_j at one beta (beta = (Omega -+ omega_j) / c), so a
-/// prediction reads only part of each row: for a Mk 3 at 60 m/s, 57 % of the nodes of the
-/// rows it touches with blocks of 16 (42 % node by node), where whole rows cost 100 %. A
-/// row's kappa-table (one per omega_j, ~1-2 ms, as much as ~4 blocks) is kept until all its
-/// blocks exist, so that the lines' many small requests on one row pay for it once.
+/// Lazy blocks. The nodes are built in blocks of `block` consecutive slownesses of one row
+/// when an interpolation stencil first reads them, on every core, and kept. A row's
+/// kappa-table (one per omega_j, ~1-2 ms, as much as ~4 blocks) is kept until all its blocks
+/// exist, so that the lines' many small requests on one row pay for it once.
 ///
-/// What is not interpolated goes to the exact ground: |beta| < beta_min or > beta_max,
-/// |omega| < omega_min or > omega_max (there the pair lies near the ray of a feature closer
-/// to the origin than the grid resolves, or beyond the table), and every batch whose pairs
-/// all share one omega (a stationary load, a fixed-point spectrum: the exact ground is then
-/// cheap). Off the centreline (y != 0) H is always exact.
+/// What is not interpolated goes to the exact ground: s outside [s_0, s_M], |omega| < omega_min
+/// or > omega_max, and every batch whose pairs all share one omega (a stationary load, a
+/// fixed-point spectrum: the exact ground is then cheap). Off the centreline (y != 0) H is
+/// always exact.
 ///
 /// Accuracy. The interpolation error is not bounded a priori; interpolation_error() measures
 /// it against the exact ground at probe points midway between nodes, and the tests assert it.
@@ -68,44 +71,41 @@ namespace railvib::ground {
 class TabulatedGroundUnderTrack final : public GroundUnderTrack {
  public:
   /// @param exact the ground evaluated exactly (shared, thread-safe)
-  /// @param wavenumber_ratio r_b > 1 and @param omega_ratio r_w > 1 of the geometric grids
-  /// @param wavenumber_min, wavenumber_max beta range of the table [rad/m], 0 < min < max
+  /// @param slowness the nodes s_m = beta / omega [s/m], increasing, > 0, at least 4
+  /// @param omega_ratio r_w > 1 of the geometric rows
   /// @param omega_min, omega_max omega range of the table [rad/s], 0 < min < max
   /// @throws std::invalid_argument naming the offending parameter
-  TabulatedGroundUnderTrack(std::shared_ptr<const LayeredGroundUnderTrack> exact, Real wavenumber_ratio,
-                            Real omega_ratio, Real wavenumber_min, Real wavenumber_max, Real omega_min, Real omega_max)
-      : exact_(std::move(exact)), beta_min_(wavenumber_min), beta_max_(wavenumber_max), omega_min_(omega_min),
-        omega_max_(omega_max) {
+  TabulatedGroundUnderTrack(std::shared_ptr<const LayeredGroundUnderTrack> exact, std::vector<Real> slowness,
+                            Real omega_ratio, Real omega_min, Real omega_max)
+      : exact_(std::move(exact)), slowness_(std::move(slowness)), omega_min_(omega_min), omega_max_(omega_max) {
     if (!exact_) throw std::invalid_argument("exact ground must not be null");
-    for (Real r : {wavenumber_ratio, omega_ratio})
-      if (!(std::isfinite(r) && r > 1.0001 && r < 2.0))
-        throw std::invalid_argument("wavenumber_ratio and omega_ratio must be in (1.0001, 2), got " + std::to_string(r));
-    if (!(wavenumber_min > 0.0 && std::isfinite(wavenumber_max) && wavenumber_max > wavenumber_min * std::pow(wavenumber_ratio, 3)))
-      throw std::invalid_argument("wavenumber range must satisfy 0 < min and max > min wavenumber_ratio^3");
+    if (slowness_.size() < 4) throw std::invalid_argument("slowness needs at least 4 nodes");
+    for (std::size_t m = 0; m < slowness_.size(); ++m)
+      if (!(std::isfinite(slowness_[m]) && slowness_[m] > 0.0 && (m == 0 || slowness_[m] > slowness_[m - 1] * (1.0 + 1e-12))))
+        throw std::invalid_argument("slowness nodes [s/m] must be finite, > 0 and increasing");
+    if (!(std::isfinite(omega_ratio) && omega_ratio > 1.0001 && omega_ratio < 2.0))
+      throw std::invalid_argument("omega_ratio must be in (1.0001, 2), got " + std::to_string(omega_ratio));
     if (!(omega_min > 0.0 && std::isfinite(omega_max) && omega_max > omega_min * std::pow(omega_ratio, 3)))
       throw std::invalid_argument("omega range must satisfy 0 < min and max > min omega_ratio^3");
-    log_beta_ratio_ = std::log(wavenumber_ratio);
+    log_slowness_.resize(slowness_.size());
+    for (std::size_t m = 0; m < slowness_.size(); ++m) log_slowness_[m] = std::log(slowness_[m]);
     log_omega_ratio_ = std::log(omega_ratio);
-    const int M = static_cast<int>(std::ceil(std::log(beta_max_ / beta_min_) / log_beta_ratio_));
     const int J = static_cast<int>(std::ceil(std::log(omega_max_ / omega_min_) / log_omega_ratio_));
-    betas_.resize(M + 1);
-    for (int m = 0; m <= M; ++m) betas_[m] = beta_min_ * std::exp(m * log_beta_ratio_);
     omegas_.resize(J + 1);
     for (int j = 0; j <= J; ++j) omegas_[j] = omega_min_ * std::exp(j * log_omega_ratio_);
-    beta_max_ = betas_.back();
     omega_max_ = omegas_.back();
-    blocks_per_row_ = (betas_.size() + block - 1) / block;
+    blocks_per_row_ = (slowness_.size() + block - 1) / block;
     blocks_.resize(omegas_.size() * blocks_per_row_);
     ready_ = std::make_unique<std::atomic<bool>[]>(blocks_.size());
     for (std::size_t k = 0; k < blocks_.size(); ++k) ready_[k].store(false, std::memory_order_relaxed);
     integrals_.resize(omegas_.size());
   }
 
-  /// Wavenumber nodes per lazily built block.
+  /// Slowness nodes per lazily built block.
   static constexpr std::size_t block = 16;
 
   const LayeredGroundUnderTrack& exact() const { return *exact_; }
-  std::size_t wavenumber_nodes() const { return betas_.size(); }
+  std::size_t slowness_nodes() const { return slowness_.size(); }
   std::size_t frequency_nodes() const { return omegas_.size(); }
   /// Nodes built so far (each one strip integral; plus one kappa-table per row touched).
   std::size_t nodes_built() const {
@@ -149,7 +149,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     for (std::size_t q = 0; q < n; ++q) {
       const std::size_t i = index[q];
       if (ready_[i].load(std::memory_order_acquire)) continue;
-      const std::size_t first = (i % blocks_per_row_) * block, last = std::min(first + block, betas_.size());
+      const std::size_t first = (i % blocks_per_row_) * block, last = std::min(first + block, slowness_.size());
       blocks_[i].assign(values + q * block, values + q * block + (last - first));
       ready_[i].store(true, std::memory_order_release);
     }
@@ -185,9 +185,9 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
       // deterministic, spread over the range: golden-ratio sequence in both indices
       const Real fj = std::fmod(0.5 + 0.6180339887498949 * p, 1.0), fm = std::fmod(0.5 + 0.7548776662466927 * p, 1.0);
       const int j = std::clamp(static_cast<int>(j_low + fj * (j_high - j_low)), 1, static_cast<int>(omegas_.size()) - 3);
-      const int m = std::clamp(static_cast<int>(1 + fm * (betas_.size() - 4)), 1, static_cast<int>(betas_.size()) - 3);
-      b.push_back(beta_min_ * std::exp((m + 0.5) * log_beta_ratio_));
+      const int m = std::clamp(static_cast<int>(1 + fm * (slowness_.size() - 4)), 1, static_cast<int>(slowness_.size()) - 3);
       w.push_back(omega_min_ * std::exp((j + 0.5) * log_omega_ratio_));
+      b.push_back(std::exp(0.5 * (log_slowness_[m] + log_slowness_[m + 1])) * w.back());
     }
     std::vector<Complex> exact(b.size());
     exact_->displacement(b.data(), w.data(), b.size(), 0.0, exact.data());
@@ -203,8 +203,10 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
 
  private:
   bool tabulated(Real beta, Real omega) const {
-    const Real b = std::abs(beta), w = std::abs(omega);
-    return b >= beta_min_ && b <= beta_max_ && w >= omega_min_ && w <= omega_max_;
+    const Real w = std::abs(omega);
+    if (!(w >= omega_min_ && w <= omega_max_)) return false;
+    const Real s = std::abs(beta) / w;
+    return s >= slowness_.front() && s <= slowness_.back();
   }
 
 
@@ -239,12 +241,12 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
 
   /// Builds every block the tabulated pairs of a batch will read.
   void ensure_blocks(const Real* beta, const Real* omega, std::size_t n) const {
-    const int rows = static_cast<int>(omegas_.size()), nodes = static_cast<int>(betas_.size());
+    const int rows = static_cast<int>(omegas_.size());
     std::vector<std::size_t> wanted;  // j * blocks_per_row_ + k
     for (std::size_t i = 0; i < n; ++i) {
       if (!tabulated(beta[i], omega[i])) continue;
       const int j0 = stencil_base(std::log(std::abs(omega[i]) / omega_min_) / log_omega_ratio_, rows);
-      const int m0 = stencil_base(std::log(std::abs(beta[i]) / beta_min_) / log_beta_ratio_, nodes);
+      const int m0 = slowness_base(std::log(std::abs(beta[i]) / std::abs(omega[i])));
       const std::size_t k0 = static_cast<std::size_t>(m0) / block, k1 = static_cast<std::size_t>(m0 + 3) / block;
       for (int j = j0; j < j0 + 4; ++j)
         for (std::size_t k = k0; k <= k1; ++k) {
@@ -283,11 +285,12 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     std::vector<std::vector<Complex>> built(missing.size());
     in_parallel(missing.size(), [&](std::size_t q) {
       const std::size_t j = missing[q] / blocks_per_row_, first = (missing[q] % blocks_per_row_) * block;
-      const std::size_t last = std::min(first + block, betas_.size());
+      const std::size_t last = std::min(first + block, slowness_.size());
       const StripLoadIntegrals& integrals = *integrals_[j];
       built[q].resize(last - first);
       const Real centre = 0.0;
-      for (std::size_t m = first; m < last; ++m) integrals.evaluate(betas_[m], &centre, 1, &built[q][m - first]);
+      for (std::size_t m = first; m < last; ++m)
+        integrals.evaluate(slowness_[m] * omegas_[j], &centre, 1, &built[q][m - first]);
     });
     for (std::size_t q = 0; q < missing.size(); ++q) {
       blocks_[missing[q]] = std::move(built[q]);
@@ -308,6 +311,22 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     return std::clamp(static_cast<int>(std::floor(u)) - 1, 0, count - 4);
   }
 
+  /// First of the 4 slowness nodes around ln s (two below, two above where possible).
+  int slowness_base(Real log_s) const {
+    const auto above = std::upper_bound(log_slowness_.begin(), log_slowness_.end(), log_s) - log_slowness_.begin();
+    return std::clamp(static_cast<int>(above) - 2, 0, static_cast<int>(log_slowness_.size()) - 4);
+  }
+
+  /// Cubic Lagrange weights at x of the 4 nodes xs[0..3] (any spacing).
+  static void lagrange_weights(Real x, const Real* xs, Real weights[4]) {
+    for (int a = 0; a < 4; ++a) {
+      Real w = 1.0;
+      for (int b = 0; b < 4; ++b)
+        if (b != a) w *= (x - xs[b]) / (xs[a] - xs[b]);
+      weights[a] = w;
+    }
+  }
+
   /// Cubic Lagrange weights at position t of the nodes t = -1, 0, 1, 2.
   static void lagrange_weights(Real t, Real weights[4]) {
     weights[0] = -t * (t - 1.0) * (t - 2.0) / 6.0;
@@ -316,15 +335,15 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     weights[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
   }
 
-  /// Bicubic interpolation of H in (ln beta, ln |omega|); its blocks must exist. beta >= 0.
-  /// scale, if not null, receives the largest |H| of the 16 nodes read.
+  /// Bicubic interpolation of H in (ln s, ln |omega|), s = beta/|omega|; its blocks must
+  /// exist. beta >= 0. scale, if not null, receives the largest |H| of the 16 nodes read.
   Complex interpolate(Real beta, Real omega, Real* scale = nullptr) const {
-    const Real u = std::log(beta / beta_min_) / log_beta_ratio_;
+    const Real log_s = std::log(beta / std::abs(omega));
     const Real v = std::log(std::abs(omega) / omega_min_) / log_omega_ratio_;
-    const int m0 = stencil_base(u, static_cast<int>(betas_.size()));
+    const int m0 = slowness_base(log_s);
     const int j0 = stencil_base(v, static_cast<int>(omegas_.size()));
     Real wb[4], ww[4];
-    lagrange_weights(u - (m0 + 1), wb);
+    lagrange_weights(log_s, &log_slowness_[static_cast<std::size_t>(m0)], wb);
     lagrange_weights(v - (j0 + 1), ww);
     Complex sum = 0.0;
     for (int a = 0; a < 4; ++a) {
@@ -342,8 +361,9 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   }
 
   std::shared_ptr<const LayeredGroundUnderTrack> exact_;
-  Real log_beta_ratio_ = 0.0, log_omega_ratio_ = 0.0, beta_min_, beta_max_, omega_min_, omega_max_;
-  std::vector<Real> betas_, omegas_;
+  std::vector<Real> slowness_, log_slowness_;
+  Real log_omega_ratio_ = 0.0, omega_min_, omega_max_;
+  std::vector<Real> omegas_;
   std::size_t blocks_per_row_ = 0;
   mutable std::vector<std::vector<Complex>> blocks_;                     // row j, block k at j * blocks_per_row_ + k
   std::unique_ptr<std::atomic<bool>[]> ready_;                            // block built (read without the lock)
