@@ -191,3 +191,17 @@ def test_beta_star_quadrature_converges_on_the_layered_ground():
     default = m.predict(**kw)
     refined = m.predict(quadrature_points=4 * sp.QUADRATURE_POINTS, **kw)
     assert np.abs(default.level_total - refined.level_total).max() < 0.1
+
+
+def test_array_factor_null_band_converges_in_frequencies_per_band():
+    # 25 m/s, 10 m, the 5 Hz band holds the null of the bogie wheelbase (c / (4 x 1.3 m) =
+    # 4.8 Hz), where the axles' nearly coherent forces cancel by 20-25 dB, so the result is
+    # what is left of large terms. Between coarse frequencies the wrong interpolation interval
+    # once made it 8 dB high (-129.8 against -138.2 dB); now 4 per band is within 0.15 dB of 24
+    # (measured 0.12). Bound 0.3 dB.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004")))
+    kw = dict(speed=25.0, distances=[10.0], roughness=rv.roughness.preset("combined_default"),
+              bands=rv.ThirdOctaveBands(5.0, 5.0))
+    default, refined = m.predict(**kw), m.predict(frequencies_per_band=24, **kw)
+    assert abs(default.level_dynamic[0, 0] - refined.level_dynamic[0, 0]) < 0.3

@@ -42,12 +42,14 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    cell (fourth order) rather than midpoints (second) for the same number of nodes: for a
    Mk 3 at 60 m/s at 5-20 m the levels at 48 points are within 0.06 dB of a 384-point
    reference, where midpoints were 0.21 dB off (40 Hz, 20 m: a guided-wave peak near
-   beta* = 0 with ~4 nodes across its half-power width). Nodes where P_z = 0 (outside the
-   roughness range) are dropped, so Omega = 0 is never a node.
+   beta* = 0 with ~4 nodes across its half-power width). P_z jumps to 0 at the ends of the
+   roughness range: cells end there, and nodes outside are dropped, so Omega = 0 is never a
+   node.
 3. Observation frequencies: the smooth ground and force factors
-   ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` are computed at
-   ``frequencies_per_band`` log-spaced points per band and interpolated (log D_ll and the
-   coherence D_lm / sqrt(D_ll D_mm), linear in log f); the fast array factor
+   ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` and the quasi-static |U|^2 are
+   computed at ``frequencies_per_band`` log-spaced points per band and interpolated, cubic in
+   ln f: D as its coherent part q q^H (q the dominant eigenvector, scaled) plus the rest R
+   (:func:`_coherent_part` says why), the quasi-static part in log. The fast array factor
    ``exp(i 2 pi f (a_l - a_m)/c)`` is applied exactly on a fine grid of spacing
    ``c / (16 x axle span)`` before the band integration (trapezoid with the edges inserted).
 """
@@ -174,16 +176,15 @@ def _slowest_wave_speed(ground) -> float:
     return float(min(speeds))
 
 
-def _cells(lower: float, upper: float, width: float):
-    """Midpoints and widths of equal cells of width <= ``width`` on [lower, upper]."""
+def _cell_edges(lower: float, upper: float, width: float) -> np.ndarray:
+    """Edges of equal cells of width <= ``width`` on [lower, upper]."""
     count = max(1, int(np.ceil((upper - lower) / width - 1e-9)))
-    edges = np.linspace(lower, upper, count + 1)
-    return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+    return np.linspace(lower, upper, count + 1)
 
 
-def _graded_cells(lower: float, upper: float, width_at):
-    """Midpoints and widths of consecutive cells on [lower, upper], each as wide as
-    ``width_at(d)`` at its start d (distance from lower); the last one ends at upper."""
+def _graded_edges(lower: float, upper: float, width_at) -> np.ndarray:
+    """Edges of consecutive cells on [lower, upper], each as wide as ``width_at(d)`` at its
+    start d (distance from lower); the last one ends at upper."""
     edges = [lower]
     while edges[-1] < upper:
         edges.append(edges[-1] + width_at(edges[-1] - lower))
@@ -191,32 +192,35 @@ def _graded_cells(lower: float, upper: float, width_at):
     edges[-1] = upper
     if edges.size > 2 and edges[-1] - edges[-2] < 0.5 * (edges[-2] - edges[-3]):
         edges = np.delete(edges, -2)  # no sliver at the end
-    return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+    return edges
 
 
 #: The two-point Gauss-Legendre rule on [-1, 1]: nodes -+1/sqrt(3), weights 1.
 GAUSS_2 = 1.0 / np.sqrt(3.0)
 
 
-def _gauss_2(centres, widths):
-    """Nodes and weights of the two-point Gauss rule on each cell (centre, width)."""
-    half = 0.5 * widths
+def _gauss_2(edges):
+    """Nodes and weights of the two-point Gauss rule on each cell between consecutive edges."""
+    centres, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
     nodes = np.stack([centres - GAUSS_2 * half, centres + GAUSS_2 * half], axis=1).ravel()
     return nodes, np.repeat(half, 2)
 
 
-def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, points: int):
+def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, points: int, breaks=()):
     """beta* quadrature nodes and weights [rad/m] for one observation frequency (docstring 2):
-    two Gauss points per cell, cells twice the node spacing."""
+    two Gauss points per cell, cells twice the node spacing. ``breaks``: |beta*| [rad/m] where
+    the integrand jumps (the ends of the roughness range): cell edges there (and at -|beta*|)."""
     k_s = omega / slow
     inner, outer = 2.0 * k_s, 2.0 * k_s + DECAY / y_min
     spacing = k_s / points
-    mid, w_mid = _gauss_2(*_cells(0.0, inner, 2.0 * spacing))
-    right, w_right = _gauss_2(*_graded_cells(
-        inner, outer, lambda d: 2.0 * min(4.0 * spacing, 0.25 / min(y_max, DECAY / max(d, 1e-300)))))
+    edges = np.concatenate([_cell_edges(0.0, inner, 2.0 * spacing), _graded_edges(
+        inner, outer, lambda d: 2.0 * min(4.0 * spacing, 0.25 / min(y_max, DECAY / max(d, 1e-300))))[1:]])
+    for b in breaks:
+        if 0.0 < b < outer and np.min(np.abs(edges - b)) > 1e-9 * spacing:
+            edges = np.sort(np.append(edges, b))
     # mirrored exactly: U(beta*) is even in beta* (track and ground are), so the ground is
     # computed once per |beta*|
-    half, w_half = np.concatenate([mid, right]), np.concatenate([w_mid, w_right])
+    half, w_half = _gauss_2(edges)
     return np.concatenate([-half[::-1], half]), np.concatenate([w_half[::-1], w_half])
 
 
@@ -258,7 +262,10 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     node_sets = []
     for f in coarse:
         omega = TWO_PI * f
-        beta_star, weight = _nodes(omega, c, slow, y_min, y_max, settings.quadrature_points)
+        # P_z = 0 outside [n_lo, n_hi]: Omega = omega + c beta* = +-2 pi c n there, cell edges
+        ends = TWO_PI * c * np.array([n_lo, n_hi])
+        breaks = np.abs(np.concatenate([ends - omega, -ends - omega])) / c
+        beta_star, weight = _nodes(omega, c, slow, y_min, y_max, settings.quadrature_points, breaks)
         big_omega = omega + c * beta_star
         n = np.abs(big_omega) / (TWO_PI * c)
         keep = (n >= n_lo) & (n <= n_hi) & (big_omega != 0)
@@ -325,35 +332,68 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         fine = np.union1d(coarse, np.arange(coarse[0], coarse[-1], step))
     x, xf = np.log(coarse), np.log(fine)
     tiny = 1e-300
-    diag = np.real(np.einsum("fyll->fyl", D)).clip(min=0.0)                  # (n_c, n_y, M)
-    norm = np.sqrt(np.maximum(diag[..., :, None] * diag[..., None, :], tiny))
-    coherence = np.where(norm > tiny, D / norm, 0.0)
-    log_diag = np.log(np.maximum(diag, tiny))
-    # linear in ln f between coarse points k and k + 1 (np.interp's rule): one set of weights
-    interval = np.clip(np.searchsorted(x, xf, side="right") - 1, 0, max(x.size - 2, 0))
-    upper = np.minimum(interval + 1, x.size - 1)
-    gap = x[upper] - x[interval]
-    t = np.divide(xf - x[interval], gap, out=np.zeros_like(xf), where=gap > 0)
-    dynamic = np.empty((y.size, fine.size))
-    quasi = np.empty((y.size, fine.size))
+    # cubic (4-point Lagrange) in ln f through the coarse points around each fine one; the
+    # coarse points are equally spaced in ln f, so one set of weights per fine point
+    first, weights = _lagrange_stencils(x, xf)
     phases = np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)   # the exact array factor
     phase_qs = np.abs(phases @ loads) ** 2
+    coherent, rest = _coherent_part(D)
+    log_qs = np.log(np.maximum(g_qs, tiny))                                   # (n_c, n_y)
+    dynamic = np.empty((y.size, fine.size))
+    quasi = np.empty((y.size, fine.size))
     for iy in range(y.size):
-        quasi[iy] = np.exp(np.interp(xf, x, np.log(np.maximum(g_qs[:, iy], tiny)))) * phase_qs
-        log_amplitude = (1.0 - t)[:, None] * log_diag[interval, iy] + t[:, None] * log_diag[upper, iy]
-        amplitude = np.exp(0.5 * log_amplitude)
-        amplitude[amplitude < np.sqrt(tiny) * 10] = 0.0
-        s = amplitude * phases
-        # sum_lm s_l rho_lm conj(s_m), rho linear between the coarse coherences: per interval,
-        # (1 - t) s rho_k s^H + t s rho_k+1 s^H by matrix products
-        for k in np.unique(interval):
-            at = np.flatnonzero(interval == k)
-            sk = s[at]
-            lower_form = np.real(np.sum((sk @ coherence[k, iy]) * np.conj(sk), axis=1))
-            upper_form = np.real(np.sum((sk @ coherence[upper[k], iy]) * np.conj(sk), axis=1))
-            dynamic[iy, at] = (1.0 - t[at]) * lower_form + t[at] * upper_form
+        quasi[iy] = np.exp(np.einsum("fa,fa->f", weights, log_qs[first[:, None] + np.arange(weights.shape[1]), iy])) \
+            * phase_qs
+        # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
+        # interpolated, the phases exact; per stencil, by matrix products
+        for k in np.unique(first):
+            at = np.flatnonzero(first == k)
+            pk, wk = phases[at], weights[at]
+            q = np.einsum("fa,al->fl", wk, coherent[k:k + wk.shape[1], iy])
+            forms = np.stack([np.real(np.sum((pk @ rest[k + a, iy]) * np.conj(pk), axis=1))
+                              for a in range(wk.shape[1])], axis=1)
+            dynamic[iy, at] = np.abs(np.sum(q * pk, axis=1)) ** 2 + np.sum(wk * forms, axis=1)
     timing["array_factor"] = time.perf_counter() - t0
     return fine, dynamic.clip(min=0.0), quasi, timing
+
+
+def _lagrange_stencils(x, xf):
+    """First node and weights (n_f, p) of the p-point Lagrange rule (p = min(4, len(x))) through
+    the nodes x[first .. first + p - 1] around each xf (clamped to the ends)."""
+    p = min(4, x.size)
+    first = np.clip(np.searchsorted(x, xf, side="right") - p // 2, 0, x.size - p)
+    nodes = x[first[:, None] + np.arange(p)]                                   # (n_f, p)
+    weights = np.ones((xf.size, p))
+    for a in range(p):
+        for b in range(p):
+            if b != a:
+                weights[:, a] *= (xf - nodes[:, b]) / (nodes[:, a] - nodes[:, b])
+    return first, weights
+
+
+def _coherent_part(D):
+    """D_lm (n_c, n_y, M, M) = q_l conj(q_m) + R_lm: q the dominant eigenvector of each D
+    scaled by the root of its eigenvalue, its phase carried over from one coarse frequency to
+    the next (q_k^H q_k+1 real and positive), so that q varies smoothly; R the rest.
+
+    Why. The forces of a vehicle's axles are nearly coherent (|D_lm| / sqrt(D_ll D_mm) ~ 0.99
+    for a Mk 3) and the array factor cancels their sum at its nulls (the bogie wheelbase:
+    c / (4 x 1.3 m) = 4.8 Hz at 25 m/s), by 20-25 dB. Interpolating D_lm between coarse
+    frequencies errs by ~1e-3 of |D|, which is as large as what the cancellation leaves: the
+    5 Hz band at 10 m came out 8 dB high. Interpolating q errs by ~1e-3 of the *sum*, which
+    is small where it cancels."""
+    n_c, n_y, M, _ = D.shape
+    coherent = np.zeros((n_c, n_y, M), dtype=complex)
+    for iy in range(n_y):
+        values, vectors = np.linalg.eigh(D[:, iy])                   # ascending eigenvalues
+        q = vectors[:, :, -1] * np.sqrt(np.maximum(values[:, -1], 0.0))[:, None]
+        for k in range(1, n_c):                                       # continuous phase
+            overlap = np.vdot(q[k - 1], q[k])
+            if overlap != 0:
+                q[k] *= np.conj(overlap) / abs(overlap)
+        coherent[:, iy] = q
+    rest = D - coherent[..., :, None] * np.conj(coherent[..., None, :])
+    return coherent, rest
 
 
 def available_cores() -> int:
