@@ -205,3 +205,21 @@ def test_array_factor_null_band_converges_in_frequencies_per_band():
               bands=rv.ThirdOctaveBands(5.0, 5.0))
     default, refined = m.predict(**kw), m.predict(frequencies_per_band=24, **kw)
     assert abs(default.level_dynamic[0, 0] - refined.level_dynamic[0, 0]) < 0.3
+
+
+@pytest.mark.parametrize("speed,distance,band,part,was", [
+    (83.0, 20.0, 40.0, "level_dynamic", 0.74),    # the ground's waves beat at 20 m (4.1 Hz period)
+    (60.0, 5.0, 2.0, "level_quasistatic", 1.0),   # the quasi-static |U|^2 passes through zero
+])
+def test_observation_frequencies_converge_where_the_factors_vary_fast(speed, distance, band, part, was):
+    # Against 4x the coarse frequencies. Before the beat rule (twice the points where a band
+    # is wider than the beat period) and the fine subdivisions of every coarse interval these
+    # bands were off by `was` dB; now within 0.05 dB (measured <= 0.04 over 1-100 Hz at 25, 60
+    # and 83 m/s, 5-20 m, against 24 per band). Bound 0.15 dB.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004")))
+    kw = dict(speed=speed, distances=[distance], roughness=rv.roughness.preset("combined_default"),
+              bands=rv.ThirdOctaveBands(band, band))
+    default = getattr(m.predict(**kw), part)[0, 0]
+    refined = getattr(m.predict(frequencies_per_band=4 * sp.FREQUENCIES_PER_BAND, **kw), part)[0, 0]
+    assert abs(default - refined) < 0.15, (default, refined)

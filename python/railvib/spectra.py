@@ -49,7 +49,7 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` and the quasi-static |U|^2 are
    computed at ``frequencies_per_band`` log-spaced points per band and interpolated, cubic in
    ln f: D as its coherent part q q^H (q the dominant eigenvector, scaled) plus the rest R
-   (:func:`_coherent_part` says why), the quasi-static part in log. The fast array factor
+   (:func:`_coherent_part` says why), the quasi-static part as the complex U. The fast array factor
    ``exp(i 2 pi f (a_l - a_m)/c)`` is applied exactly on a fine grid of spacing
    ``c / (16 x axle span)`` before the band integration (trapezoid with the edges inserted).
 """
@@ -85,6 +85,11 @@ GROUND_TOLERANCE = 1e-4
 DECAY = 8.0
 #: Points per period of the fastest array-factor phase exp(i 2 pi f span / c).
 PHASE_POINTS = 16
+#: Fine points per coarse interval at least: the band integrals follow the interpolated
+#: factors between coarse points (at 60 m/s, 5 m, the quasi-static |U|^2 falls 30 dB and
+#: rises again within the 2 Hz band; with the array-factor points alone, 0.2 Hz apart, that
+#: band was 1 dB high).
+SUBDIVISIONS = 8
 
 CONVENTIONS = ("exp(+i omega t); f~(beta) = int f(x) exp(-i beta x) dx; z down; train in +x, axle l at "
                "x = a_l + c t, receivers at x = 0; P_z two-sided roughness PSD per cycle/m (G_n = 2 P_z); "
@@ -182,6 +187,31 @@ def _cell_edges(lower: float, upper: float, width: float) -> np.ndarray:
     return np.linspace(lower, upper, count + 1)
 
 
+def _observation_frequencies(bands, per: int, y_max: float, ground) -> np.ndarray:
+    """The coarse observation frequencies [Hz]: ``per`` log-spaced per band, twice as many in
+    the bands where the ground's waves beat at the farthest receiver within a band.
+
+    At y the ground's waves, with phase speeds from the slowest Rayleigh speed c_slow to the
+    largest P-wave speed c_fast, drift in phase by 2 pi f y (1/c_slow - 1/c_fast), so |U|^2
+    and D oscillate in f with period 1 / (y (1/c_slow - 1/c_fast)): 4.1 Hz at 20 m on the
+    Table 2 ground. Where a band is wider than that period (above 18 Hz at 20 m, 71 Hz at
+    5 m), 4 per band left up to 0.74 dB (Mk 3, 83 m/s, 40 Hz, 20 m); with twice as many the
+    levels at 25, 60 and 83 m/s, 5-20 m, 1-100 Hz are within 0.09 dB of 24 per band. (The
+    largest shear speed in place of c_fast doubles fewer bands, 25 % faster, but left 0.15 dB.)
+    The cost: a Mk 3 at 60 m/s to 20 m takes 25 % longer."""
+    spread = 0.0  # a Winkler bed carries no waves
+    if isinstance(ground, LayeredGround):
+        materials = list(ground.layers) + ([ground.halfspace] if ground.halfspace is not None else [])
+        spread = 1.0 / min(m.rayleigh_wave_speed for m in materials) - 1.0 / max(m.p_wave_speed for m in materials)
+    edges = []
+    for k, centre in zip(bands.indices, bands.centres):
+        width = centre * (10.0 ** 0.05 - 10.0 ** -0.05)
+        count = per * (2 if width * y_max * spread > 1.0 else 1)
+        edges.append(10.0 ** ((int(k) - 0.5 + np.arange(count) / count) / 10.0))
+    edges.append([10.0 ** ((int(bands.indices[-1]) + 0.5) / 10.0)])
+    return np.concatenate(edges)
+
+
 def _graded_edges(lower: float, upper: float, width_at) -> np.ndarray:
     """Edges of consecutive cells on [lower, upper], each as wide as ``width_at(d)`` at its
     start d (distance from lower); the last one ends at upper."""
@@ -253,9 +283,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     n_lo, n_hi = roughness.wavenumber_range
 
     # coarse observation frequencies: log-spaced, covering every band's edges
-    k0, k1 = int(bands.indices[0]), int(bands.indices[-1])
-    per = settings.frequencies_per_band
-    coarse = 10.0 ** ((k0 - 0.5 + np.arange((k1 - k0 + 1) * per + 1) / per) / 10.0)
+    coarse = _observation_frequencies(bands, settings.frequencies_per_band, y_max, tg.ground)
 
     # 1. quadrature nodes per coarse frequency, restricted to where P_z > 0
     t0 = time.perf_counter()
@@ -305,10 +333,10 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     t_force = t_sum = 0.0
     n_axles = positions.size
     D = np.zeros((coarse.size, y.size, n_axles, n_axles), dtype=complex)
-    g_qs = np.zeros((coarse.size, y.size))
+    u_qs = np.zeros((coarse.size, y.size), dtype=complex)
     for i, (f, (beta_star, weight, big_omega)) in enumerate(zip(coarse, node_sets)):
         U = transfers[i]
-        g_qs[i] = np.abs(U[-1]) ** 2 / c ** 2
+        u_qs[i] = U[-1] / c                            # the quasi-static S per axle load
         if beta_star.size == 0:
             continue
         t0 = time.perf_counter()
@@ -326,24 +354,29 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     # 4. fine frequency grid with the exact array factor
     t0 = time.perf_counter()
     span = float(positions.max() - positions.min())
-    fine = coarse
+    # SUBDIVISIONS points in every coarse interval (the interpolated factors can vary sharply
+    # there: the quasi-static |U|^2 passes through zero) and PHASE_POINTS per period of the
+    # fastest array-factor phase
+    fine = np.exp(np.linspace(np.log(coarse[0]), np.log(coarse[-1]), (coarse.size - 1) * SUBDIVISIONS + 1))
+    fine = np.union1d(coarse, fine)
     if span > 0:
         step = c / (PHASE_POINTS * span)
-        fine = np.union1d(coarse, np.arange(coarse[0], coarse[-1], step))
+        fine = np.union1d(fine, np.arange(coarse[0], coarse[-1], step))
     x, xf = np.log(coarse), np.log(fine)
-    tiny = 1e-300
     # cubic (4-point Lagrange) in ln f through the coarse points around each fine one; the
     # coarse points are equally spaced in ln f, so one set of weights per fine point
     first, weights = _lagrange_stencils(x, xf)
     phases = np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)   # the exact array factor
     phase_qs = np.abs(phases @ loads) ** 2
     coherent, rest = _coherent_part(D)
-    log_qs = np.log(np.maximum(g_qs, tiny))                                   # (n_c, n_y)
     dynamic = np.empty((y.size, fine.size))
     quasi = np.empty((y.size, fine.size))
     for iy in range(y.size):
-        quasi[iy] = np.exp(np.einsum("fa,fa->f", weights, log_qs[first[:, None] + np.arange(weights.shape[1]), iy])) \
-            * phase_qs
+        # U itself, not log |U|^2: U passes through zero where the quasi-static basin at y
+        # changes sign (at 60 m/s, 5 m near 2 Hz |U|^2 falls 30 dB and rises again within a
+        # band), which a log cannot follow and a smooth complex U can
+        u = np.einsum("fa,fa->f", weights, u_qs[first[:, None] + np.arange(weights.shape[1]), iy])
+        quasi[iy] = np.abs(u) ** 2 * phase_qs
         # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
         # interpolated, the phases exact; per stencil, by matrix products
         for k in np.unique(first):
