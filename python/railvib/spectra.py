@@ -363,8 +363,8 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         step = c / (PHASE_POINTS * span)
         fine = np.union1d(fine, np.arange(coarse[0], coarse[-1], step))
     x, xf = np.log(coarse), np.log(fine)
-    # cubic (4-point Lagrange) in ln f through the coarse points around each fine one; the
-    # coarse points are equally spaced in ln f, so one set of weights per fine point
+    # cubic (4-point Lagrange) in ln f through the coarse points around each fine one (their
+    # spacing halves in the bands where the ground's waves beat); one set of weights per point
     first, weights = _lagrange_stencils(x, xf)
     phases = np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)   # the exact array factor
     phase_qs = np.abs(phases @ loads) ** 2
