@@ -1,5 +1,5 @@
-// The wheel-rail forces of a train (paper Eq. 22): the interpolation of the rail table, one
-// axle against its closed form (Eq. 36), several axles against a direct dense solve.
+// The wheel-rail coupling of a train (paper Eq. 22): the interpolation of the rail table, one
+// axle against its closed form (Eq. 36), several axles against a dense solve assembled by hand.
 #include <cmath>
 #include <vector>
 
@@ -10,6 +10,24 @@
 
 using namespace railvib;
 using namespace railvib::vehicle;
+
+namespace {
+
+// Q = -e o C^-1 conj(e) at each omega from the engine's C and e (the Python side does the same
+// solves batched in LAPACK).
+void reduced_forces(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t n, Real speed,
+                    Complex* Q) {
+  const std::size_t M = train.axles();
+  Eigen::MatrixXcd C(M, M);
+  Eigen::VectorXcd e(M);
+  for (std::size_t i = 0; i < n; ++i) {
+    coupling_matrix(train, rail, omega, i, speed, C, e);
+    const Eigen::VectorXcd x = C.partialPivLu().solve(e.conjugate());
+    for (std::size_t l = 0; l < M; ++l) Q[i * M + l] = -e(l) * x(l);
+  }
+}
+
+}  // namespace
 
 TEST(rail_table_interpolation_is_exact_for_cubics_in_log_frequency) {
   std::vector<Real> grid;

@@ -62,6 +62,7 @@
 #include <utility>
 #include <vector>
 
+#include "railvib/detail/lagrange_interpolation.hpp"
 #include "railvib/ground/ground_under_track.hpp"
 #include "railvib/ground/layered_ground_under_track.hpp"
 #include "railvib/types.hpp"
@@ -313,26 +314,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
 
   /// First of the 4 slowness nodes around ln s (two below, two above where possible).
   int slowness_base(Real log_s) const {
-    const auto above = std::upper_bound(log_slowness_.begin(), log_slowness_.end(), log_s) - log_slowness_.begin();
-    return std::clamp(static_cast<int>(above) - 2, 0, static_cast<int>(log_slowness_.size()) - 4);
-  }
-
-  /// Cubic Lagrange weights at x of the 4 nodes xs[0..3] (any spacing).
-  static void lagrange_weights(Real x, const Real* xs, Real weights[4]) {
-    for (int a = 0; a < 4; ++a) {
-      Real w = 1.0;
-      for (int b = 0; b < 4; ++b)
-        if (b != a) w *= (x - xs[b]) / (xs[a] - xs[b]);
-      weights[a] = w;
-    }
-  }
-
-  /// Cubic Lagrange weights at position t of the nodes t = -1, 0, 1, 2.
-  static void lagrange_weights(Real t, Real weights[4]) {
-    weights[0] = -t * (t - 1.0) * (t - 2.0) / 6.0;
-    weights[1] = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0;
-    weights[2] = -(t + 1.0) * t * (t - 2.0) / 2.0;
-    weights[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
+    return static_cast<int>(railvib::detail::stencil_start(log_slowness_.data(), log_slowness_.size(), log_s, 4));
   }
 
   /// Bicubic interpolation of H in (ln s, ln |omega|), s = beta/|omega|; its blocks must
@@ -343,8 +325,9 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     const int m0 = slowness_base(log_s);
     const int j0 = stencil_base(v, static_cast<int>(omegas_.size()));
     Real wb[4], ww[4];
-    lagrange_weights(log_s, &log_slowness_[static_cast<std::size_t>(m0)], wb);
-    lagrange_weights(v - (j0 + 1), ww);
+    const Real rows[4] = {Real(j0), Real(j0 + 1), Real(j0 + 2), Real(j0 + 3)};  // v is the row index
+    railvib::detail::lagrange_weights(log_s, &log_slowness_[static_cast<std::size_t>(m0)], 4, wb);
+    railvib::detail::lagrange_weights(v, rows, 4, ww);
     Complex sum = 0.0;
     for (int a = 0; a < 4; ++a) {
       const std::size_t row = static_cast<std::size_t>(j0 + a) * blocks_per_row_;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file wheel_rail_coupling.hpp
-/// @brief The wheel-rail forces of a train for a unit roughness harmonic (paper Eq. 22), at
-/// many excitation frequencies: one small dense solve each.
+/// @brief The coupling matrices of a train for a unit roughness harmonic (paper Eq. 22) at
+/// many excitation frequencies; the caller solves them (python/railvib/coupling.py batches
+/// the small dense solves in LAPACK, 2x faster than Eigen's LU for a 10-coach train's 40 x 40).
 ///
 /// A roughness harmonic exp(i beta x) at Omega = c beta reaches axle l (at x = a_l + c t) with
 /// the phase e_l^* = exp(i beta a_l). With C = Sigma_T + Sigma_R + diag(1/k_H) (train
@@ -21,8 +22,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/LU>
-
+#include "railvib/detail/lagrange_interpolation.hpp"
 #include "railvib/types.hpp"
 
 namespace railvib::vehicle {
@@ -65,17 +65,10 @@ struct RailTable {
 /// 4-point Lagrange weights in ln f (2 or 3 points on a short table), clamped to its ends:
 /// the first row and the weights of rows first .. first + count - 1.
 inline std::size_t interpolation_weights(const std::vector<Real>& grid, Real x, Real* weight, std::size_t& count) {
-  const std::size_t n = grid.size();
-  count = std::min<std::size_t>(4, n);
+  count = std::min<std::size_t>(4, grid.size());
   x = std::clamp(x, grid.front(), grid.back());
-  const std::size_t above = static_cast<std::size_t>(std::upper_bound(grid.begin(), grid.end(), x) - grid.begin());
-  const std::size_t first = std::min(above >= count / 2 ? above - count / 2 : 0, n - count);
-  for (std::size_t a = 0; a < count; ++a) {
-    Real w = 1.0;
-    for (std::size_t b = 0; b < count; ++b)
-      if (b != a) w *= (x - grid[first + b]) / (grid[first + a] - grid[first + b]);
-    weight[a] = w;
-  }
+  const std::size_t first = railvib::detail::stencil_start(grid.data(), grid.size(), x, count);
+  railvib::detail::lagrange_weights(x, &grid[first], count, weight);
   return first;
 }
 
@@ -106,23 +99,6 @@ void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real
   for (std::size_t l = 0; l < M; ++l) {
     C(l, l) += train.contact_compliance[l];
     e(l) = std::polar(1.0, -omega[i] * train.positions[l] / speed);
-  }
-}
-
-/// @brief Q (n x M, row-major) for excitation angular frequencies omega[i] [rad/s] (any sign,
-/// non-zero) at speed c > 0 [m/s], by one LU per node. (The Python side assembles with
-/// coupling_matrix and solves in batches with LAPACK, faster for long trains.)
-inline void reduced_forces(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t n,
-                           Real speed, Complex* Q) {
-  const std::size_t M = train.axles();
-  Eigen::MatrixXcd C(M, M);
-  Eigen::VectorXcd e(M), x(M);
-  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
-  for (std::size_t i = 0; i < n; ++i) {
-    coupling_matrix(train, rail, omega, i, speed, C, e);
-    lu.compute(C);
-    x = lu.solve(e.conjugate());
-    for (std::size_t l = 0; l < M; ++l) Q[i * M + l] = -e(l) * x(l);
   }
 }
 
