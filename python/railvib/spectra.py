@@ -411,10 +411,11 @@ def _coherent_part(D):
 
     Why. The forces of a vehicle's axles are nearly coherent (|D_lm| / sqrt(D_ll D_mm) ~ 0.99
     for a Mk 3) and the array factor cancels their sum at its nulls (the bogie wheelbase:
-    c / (4 x 1.3 m) = 4.8 Hz at 25 m/s), by 20-25 dB. Interpolating D_lm between coarse
-    frequencies errs by ~1e-3 of |D|, which is as large as what the cancellation leaves: the
-    5 Hz band at 10 m came out 8 dB high. Interpolating q errs by ~1e-3 of the *sum*, which
-    is small where it cancels."""
+    c / (4 x 1.3 m) = 4.8 Hz at 25 m/s) by 20-25 dB, so what is left is sensitive to errors
+    of ~1e-3 in D. Interpolating D_lm itself between coarse frequencies errs by ~1e-3 of |D|;
+    q errs by ~1e-3 of q, and where the sum cancels that error largely cancels with it.
+    Measured at 4.97 Hz (25 m/s, 10 m), between coarse points 4.73 and 5.01 Hz: P_w 6 % high
+    from interpolated D, 2.5 % from q and R."""
     n_c, n_y, M, _ = D.shape
     coherent = np.zeros((n_c, n_y, M), dtype=complex)
     for iy in range(n_y):
