@@ -75,9 +75,14 @@ def main() -> None:
                for n in ("level_total", "level_dynamic", "exposure_total"))
     cases = result_two.stats["computed"]
     print(f"\n1. {cases}-case sweep (5 speeds x 4 tracks, one ground, receivers 10 and 20 m, bands 4-63 Hz)")
-    print(f"   {'workers':>8s}{'wall [s]':>10s}{'sum of case times [s]':>24s}")
-    print(f"   {1:8d}{one:10.1f}{result_one.stats['seconds']:24.1f}")
-    print(f"   {2:8d}{two:10.1f}{result_two.stats['seconds']:24.1f}")
+    print(f"   {'workers':>8s}{'wall [s]':>10s}{'sum of case times [s]':>24s}{'CPU [s]':>10s}{'k_G nodes built':>18s}")
+    for workers, wall, result in ((1, one, result_one), (2, two, result_two)):
+        records = result.stats["records"]
+        print(f"   {workers:8d}{wall:10.1f}{result.stats['seconds']:24.1f}"
+              f"{sum(r['cpu_seconds'] for r in records):10.1f}{sum(r['table_nodes'] for r in records):18.0f}")
+    leader = min(result_two.stats["records"], key=lambda r: r["began"])
+    print(f"   the table's first case (the others wait for it): {leader['seconds']:.1f} s on 2 workers' threads, "
+          f"{min(result_one.stats['records'], key=lambda r: r['began'])['seconds']:.1f} s on one")
     print(f"   speed-up 2 workers / 1 worker: {one / two:.2f}x   (results identical: {same})")
     groups = {}
     for record in result_two.stats["records"]:

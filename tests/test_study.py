@@ -138,3 +138,35 @@ def test_the_case_store_ignores_a_file_of_other_inputs(tmp_path):
     assert store.load("b" * 32) is None                      # its content names other inputs
     (tmp_path / "cases" / f"{'c' * 32}.npz").write_bytes(b"half a file")
     assert store.load("c" * 32) is None
+
+
+def _cases(groups_and_speeds):
+    from railvib.study.spec import Case
+    return [Case(index=(i,), inputs={"scenario": {"speeds": [speed]}}, digest=f"{i:032d}", group=group)
+            for i, (group, speed) in enumerate(groups_and_speeds)]
+
+
+def test_the_plan_holds_every_case_of_a_ground_until_its_table_is_built_and_lends_the_waiting_threads():
+    from railvib.study.runner import plan
+    # one ground, four speeds on two single-threaded workers of one host: the leader runs
+    # alone, on both threads; every other case (its own worker's too, which an idle worker
+    # could otherwise steal and build the table a second time) waits for it
+    cases = _cases([("g", s) for s in (20.0, 25.0, 30.0, 35.0)])
+    planned = plan(cases, {"a": 1, "b": 1}, {"a": "host", "b": "host"})
+    leader = planned[0][0]
+    assert planned[0][2] is None and planned[0][3] == 2
+    assert all(entry[2] is leader and entry[3] == 1 for entry in planned[1:])
+    assert {entry[1] for entry in planned} == {"a", "b"}
+    # on another host the waiting worker's threads are not the leader's to use
+    assert plan(cases, {"a": 1, "b": 1}, {"a": "one", "b": "two"})[0][3] == 1
+    # a new ground per case (a soil Monte Carlo): nobody waits, nobody lends
+    planned = plan(_cases([(f"g{i}", 20.0) for i in range(4)]), {"a": 1, "b": 1}, {"a": "host", "b": "host"})
+    assert all(entry[2] is None and entry[3] == 1 for entry in planned)
+
+
+def test_a_case_on_more_threads_gives_the_same_numbers_bit_for_bit():
+    from railvib.study.cases import LEVELS, compute_case
+    case = parse_study(copy.deepcopy(STUDY)).cases[0]
+    one, two = compute_case(case.inputs, threads=1), compute_case(case.inputs, threads=2)
+    for name in LEVELS:
+        assert np.array_equal(one[name], two[name]), name

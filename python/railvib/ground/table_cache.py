@@ -80,7 +80,9 @@ def _read(table, name: str, path: Path) -> None:
         with np.load(path, allow_pickle=False) as data:
             if str(data["key"]) != name or int(data["blocks"]) != table.block_count:
                 raise ValueError("the file's key or table size does not match")
+            before = table.nodes_built
             table.load_blocks(index=data["index"], values=data["values"])
+            _LOADED[0] += table.nodes_built - before
     except Exception as error:  # a corrupt or foreign file must never stop a prediction
         warnings.warn(f"railvib: ignoring the k_G cache file {path} ({error}); it will be rewritten",
                       RuntimeWarning, stacklevel=3)
@@ -96,6 +98,16 @@ def attach(table, name: str) -> None:
         oldest = next(iter(_TABLES))
         save(oldest)
         del _TABLES[oldest]
+
+
+#: Nodes read from cache files by this process (so that nodes_built counts computed ones only).
+_LOADED = [0]
+
+
+def nodes_built() -> int:
+    """The k_G nodes this process computed (not read from a cache file) in the tables it holds:
+    how much of a computation went into the table."""
+    return int(sum(table.nodes_built for table, _ in _TABLES.values())) - _LOADED[0]
 
 
 def save(name: Optional[str] = None) -> None:

@@ -2,8 +2,8 @@
 
 :func:`compute_case` is what a Dask worker (or the serial loop) runs: it rebuilds the model
 from the case's resolved inputs alone (a scenario document, no shared state), predicts with
-``threads=1`` (the worker process is the unit of parallelism; the numbers do not depend on
-the thread count either) and returns plain numpy arrays.
+the worker's threads (one by default: the worker process is the unit of parallelism; the
+numbers do not depend on the thread count either) and returns plain numpy arrays.
 
 :class:`CaseStore` keeps each result in ``<folder>/cases/<digest>.npz``, written to a unique
 temporary name and renamed (``os.replace`` is atomic), so a study killed at any moment leaves
@@ -26,31 +26,42 @@ LEVELS = ("level_total", "level_quasistatic", "level_dynamic",
           "exposure_total", "exposure_quasistatic", "exposure_dynamic")
 
 
-def compute_case(inputs: dict, after=None) -> dict:
+def compute_case(inputs: dict, after=None, threads: int = 1) -> dict:
     """The prediction of one case (its resolved inputs, :class:`railvib.study.Case`).
 
     ``after`` is ignored: it is the result of another case of the same ground, passed so that
-    the scheduler runs this case after that one, where its k_G table already is.
+    the scheduler runs this case after that one, where its k_G table already is. threads:
+    the prediction's threads (the results do not depend on it).
     Returns the LEVELS arrays, passby_time [s], seconds spent and the worker's process id.
     """
     from ..scenario import parse_scenario
     from ..third_octave_bands import ThirdOctaveBands
     from ..vehicle.train_model import TrainModel
 
-    start = time.perf_counter()
+    from ..ground import table_cache
+
+    start, cpu, nodes = time.perf_counter(), time.process_time(), table_cache.nodes_built()
+    began = time.time()
     scenario = parse_scenario(inputs["scenario"], source="<study case>")
     model = TrainModel(scenario.build_train(), scenario.build_track_ground())
     speed = float(scenario.speeds[0])
     prediction = model.predict(speed=speed, distances=list(scenario.distances),
                                roughness=scenario.build_roughness(), bands=ThirdOctaveBands(*scenario.outputs.bands),
                                reference_velocity=scenario.outputs.reference_velocity,
-                               passby_time=scenario.passby_time(speed), threads=1, **inputs["settings"])
+                               passby_time=scenario.passby_time(speed), threads=threads, **inputs["settings"])
     out = {name: np.asarray(getattr(prediction, name), dtype=float) for name in LEVELS}
     out["passby_time"] = np.float64(prediction.passby_time)
     out["band_centres"] = np.asarray(prediction.band_centres, dtype=float)
     out["seconds"] = time.perf_counter() - start
+    out["cpu_seconds"] = time.process_time() - cpu
+    out["table_nodes"] = table_cache.nodes_built() - nodes
+    out["began"], out["ended"] = began, time.time()
     out["pid"] = os.getpid()
     return out
+
+
+#: What a case returns about its own run (kept in the study's records, not in its file).
+RECORD = ("seconds", "cpu_seconds", "table_nodes", "began", "ended", "pid")
 
 
 class CaseStore:
@@ -78,7 +89,7 @@ class CaseStore:
     def save(self, digest: str, result: dict) -> Path:
         """Write one result atomically (a unique temporary file in the same folder, then os.replace)."""
         self.folder.mkdir(parents=True, exist_ok=True)
-        arrays = {name: np.asarray(value) for name, value in result.items() if name not in ("seconds", "pid")}
+        arrays = {name: np.asarray(value) for name, value in result.items() if name not in RECORD}
         handle, temporary = tempfile.mkstemp(prefix=f".{digest}.", suffix=".tmp", dir=self.folder)
         try:
             with os.fdopen(handle, "wb") as stream:

@@ -3,18 +3,19 @@
 How the cases reach the workers:
 
 - **One task per case**, named by the digest of its inputs; ``compute_case`` rebuilds the
-  model from those inputs alone and predicts with ``threads=1``. The worker process is the
-  unit of parallelism (a ``LocalCluster`` with one single-threaded worker process per core),
-  and the numbers are identical whatever runs them (bit for bit, tested).
+  model from those inputs alone and predicts on the worker's threads. The worker process is
+  the unit of parallelism (a ``LocalCluster`` with one single-threaded worker process per
+  core), and the numbers are identical whatever runs them (bit for bit, tested).
 - **Affinity by ground** (:func:`plan`). The cases that read the same k_G table (same
   ground, same contact width) form a group, and its cases of one speed (which read the same
   blocks of the table) a chain. A chain goes to one worker (a loose worker restriction: an
   idle worker may still steal it, and a dead worker's cases run elsewhere); a group stays on
-  one worker while the balance allows. The group's first case runs first, and its chains on
-  other workers take that case's result as an (ignored) argument, so they start after it and
-  load the table it saved from the disk cache (``railvib.ground.table_cache``, shared by the
-  processes of one machine) instead of building it alongside. A table is built once per
-  ground (plus the blocks only other speeds need), not once per case.
+  one worker while the balance allows. The group's first case (its leader) runs first, and every
+  other case of the group takes that case's result as an (ignored) argument, so they start
+  after it and load the table it saved from the disk cache (``railvib.ground.table_cache``,
+  shared by the processes of one machine) instead of building it alongside. A table is
+  built once per ground (plus the blocks only other speeds need), not once per case; while
+  other workers wait for a leader, it runs on their threads too.
 - **Nothing lost.** The client writes each result to ``<folder>/cases/<digest>.npz`` the
   moment it arrives (:class:`~railvib.study.cases.CaseStore`, atomic). A study run again
   computes only the cases without a file; a case whose inputs changed has a new digest, so
@@ -29,7 +30,7 @@ import os
 import sys
 from typing import Callable, Optional
 
-from .cases import CaseStore, compute_case
+from .cases import RECORD, CaseStore, compute_case
 from .spec import Study, StudyError
 
 #: Seconds to wait for a scheduler given by address before giving up with a clear error.
@@ -93,7 +94,8 @@ def run_cases(study: Study, folder, scheduler: Optional[str] = None, workers: Op
         stats["pids"].add(int(result["pid"]))
         stats["seconds"] += float(result["seconds"])
         stats["records"].append({"index": case.index, "digest": case.digest, "group": case.group,
-                                 "pid": int(result["pid"]), "seconds": float(result["seconds"])})
+                                 **{name: (int if name == "pid" else float)(result[name]) for name in RECORD
+                                    if name in result}})
         if bar is not None:
             bar.update(1)
         if callback is not None:
@@ -134,16 +136,29 @@ def _client(scheduler: Optional[str], workers: Optional[int], timeout: float):
     return Client(cluster, set_as_default=False), cluster
 
 
-def plan(todo: list, workers: dict) -> list:
-    """(case, worker address, leader case or None) in submission order.
+def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
+    """(case, worker address, leader case or None, threads) in submission order.
+
+    workers: threads per worker address; hosts: the host of each address (all one host by
+    default, as in a LocalCluster).
 
     The cases of one ground and contact width (a group) read one k_G table, and within it the
     cases of one speed read the same blocks of it: such a chain goes to one worker. Chains are
     placed on the least loaded worker (load: cases per thread), on one already holding the
     group while that costs at most one chain of balance. The group's first case (its leader)
-    runs first; chains of the group on other workers wait for it, so that they load the
-    table it saved from the disk cache rather than build it alongside.
+    runs first and builds the table; every other case of the group takes the leader's result
+    as an argument, so that none starts before the table is on disk, not even one an idle
+    worker steals from the leader's own queue (which built the whole table a second time
+    alongside: a 20-case sweep on two workers built 370k nodes instead of 207k).
+
+    A worker whose first case waits for a leader has nothing to do until the leader is done:
+    the leader then runs with its own threads plus those of the waiting workers on its host
+    (the prediction spreads its frequencies, and so the table's blocks, over threads; the
+    numbers do not depend on the thread count). With one group per worker or more (a soil
+    Monte Carlo: every sample a new ground) no worker waits and every case runs on its
+    worker's threads.
     """
+    hosts = hosts or {}
     chains: dict = {}
     for case in todo:
         speed = case.inputs["scenario"]["speeds"][0]
@@ -160,16 +175,24 @@ def plan(todo: list, workers: dict) -> list:
         load[address] += weight
         holders.setdefault(group, []).append(address)
         placed.append((group, address, cases))
-    leaders, out = {}, []
+    leaders, out, first = {}, [], {}
     for group, address, cases in placed:
         for case in cases:
             if group not in leaders:
                 leaders[group] = (case, address)
-                out.append((case, address, None))
+                out.append([case, address, None, workers[address]])
             else:
-                leader, home = leaders[group]
-                out.append((case, address, leader if address != home else None))
-    return out
+                out.append([case, address, leaders[group][0], workers[address]])
+            first.setdefault(address, out[-1])
+    heads = {id(entry[0]): entry for entry in first.values() if entry[2] is None}
+    for address, entry in first.items():
+        leader = entry[2]
+        if leader is None or id(leader) not in heads:
+            continue
+        head = heads[id(leader)]
+        if hosts.get(address) == hosts.get(head[1]):
+            head[3] += workers[address]                 # this worker waits for the leader: lend its threads
+    return [tuple(entry) for entry in out]
 
 
 def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Optional[int], timeout: float) -> None:
@@ -181,13 +204,14 @@ def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Option
         client.wait_for_workers(1, timeout=max(timeout, 60.0))
         info = client.scheduler_info(n_workers=-1)["workers"]
         threads = {address: max(1, int(w.get("nthreads", 1))) for address, w in info.items()}
+        hosts = {address: w.get("host") for address, w in info.items()}
         by_digest = {}
         # Loose restrictions: a case prefers its worker, but an idle worker may steal it, and
         # it runs elsewhere if its worker dies. A worker runs what it holds in submission order.
-        for case, address, leader in plan(todo, threads):
+        for case, address, leader, cores in plan(todo, threads, hosts):
             after = (by_digest[leader.digest],) if leader is not None else ()
-            future = client.submit(compute_case, case.inputs, *after, key=f"railvib-case-{case.digest}", pure=False,
-                                   workers=[address], allow_other_workers=True)
+            future = client.submit(compute_case, case.inputs, *after, threads=cores, key=f"railvib-case-{case.digest}",
+                                   pure=False, workers=[address], allow_other_workers=True)
             by_digest[case.digest] = future
             futures[future] = case
         for future in as_completed(list(futures), loop=client.loop):
