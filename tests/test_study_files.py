@@ -35,6 +35,14 @@ def test_axes_make_the_cross_product_in_a_fixed_order():
         parse_study({**BASE, "axes": {"speeds": [20.0, 40.0]}}).cases[0].digest   # same inputs, same digest
 
 
+def test_another_build_of_the_code_gives_other_digests(monkeypatch):
+    import railvib.study.spec as spec
+    before = parse_study(copy.deepcopy(BASE)).cases[0].digest
+    monkeypatch.setattr(spec, "build_fingerprint", lambda: "another build")
+    after = parse_study(copy.deepcopy(BASE)).cases[0]
+    assert after.digest != before and after.inputs["build"] == "another build"
+
+
 def test_a_base_scenario_file_and_inline_sections(tmp_path):
     (tmp_path / "case.toml").write_text('speeds = [30.0]\n[receivers]\ndistances = [8.0, 16.0]\n')
     (tmp_path / "study.toml").write_text('base = "case.toml"\n[scenario.outputs]\nbands = [4.0, 16.0]\n'

@@ -34,7 +34,7 @@ import numpy as np
 from ..scenario import ScenarioError, parse_scenario
 from ..scenario.reading import read_toml
 from ..scenario.checker import Checker, shown
-from ..version import __version__
+from ..version import __version__, build_fingerprint
 from .sampling import DISTRIBUTIONS, VARIABLES, MonteCarlo, Variable
 
 __all__ = ["AXES", "Case", "Study", "StudyError", "parse_study", "read_study"]
@@ -197,7 +197,7 @@ def parse_study(document: dict, source: str = "<study>", folder=None) -> Study:
         for s, ground in enumerate(grounds):
             for v, speed in enumerate(coords["speed"]):
                 inputs = {"scenario": {**doc, "ground": ground, "speeds": [speed]}, "settings": settings,
-                          "railvib": __version__}
+                          "railvib": __version__, "build": build_fingerprint()}
                 text = json.dumps(inputs, sort_keys=True)
                 group = hashlib.sha256(json.dumps([ground, contact], sort_keys=True).encode()).hexdigest()[:16]
                 index = combination + ((s,) if monte_carlo is not None else ()) + (v,)
