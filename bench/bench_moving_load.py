@@ -23,13 +23,14 @@ import time
 import numpy as np
 
 import railvib as rv
+from railvib.track import track_ground
 
 TRACK = rv.presets.track("sheng2004_lighter")
 GROUND = rv.WinklerFoundation(stiffness=1e8, damping=2e5)
 SPEED = 40.0  # m/s
 FREQUENCY = 40.0  # Hz, workload 1
 FREQUENCIES = np.linspace(1.0, 100.0, 400)  # Hz, workload 2
-TOLERANCE = rv.track_ground.DEFAULT_TOLERANCE
+TOLERANCE = track_ground.DEFAULT_TOLERANCE
 CONTACTS = np.array([8.0 + 1.3, 8.0 - 1.3, -8.0 + 1.3, -8.0 - 1.3])  # leading axle first [m]
 OFFSETS = np.unique(CONTACTS[:, None] - CONTACTS[None, :])
 MAX_SIZE = 1 << 22

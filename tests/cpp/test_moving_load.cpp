@@ -263,6 +263,75 @@ TEST(power_law_tail_integral) {
     }
 }
 
+TEST(pole_alias_is_the_alias_sum) {
+  // The closed form of a pole's aliases (moving_load_fft.hpp, pole_alias) against the sum it
+  // stands for, sum_{n != 0} (-1)^n exp(i 2pi n o/h) s(xi - nL), summed term by term: decay
+  // |Im beta_p| L = 0.5 leaves exp(-0.5 * 200) of it beyond |n| = 200. Both signs of Im beta_p,
+  // outputs on both sides of the load up to |xi| = L/2, and a large phase (o - beta_p)/h ~ 1e4.
+  // The sum's phases exp(i 2pi n (o - beta_p)/h) are taken with (o - beta_p)/h reduced mod 1
+  // (beta_p n L itself reaches 1e7 rad, ~1e-9 in double). 1e-12: rounding in the sum of ~200
+  // terms of size ~|R|.
+  moving_load::detail::Rule r;
+  r.step = 0.01;
+  r.offset = 0.0037;
+  const Real L = 2.0 * pi / r.step;
+  for (Real sign : {1.0, -1.0})
+    for (Real beta : {0.123, -98.765}) {
+      const moving_load::detail::Pole p{Complex(beta, sign * 0.5 / L), Complex(2.0, -1.0)};
+      const Real t = (r.offset - beta) / r.step, frac = t - std::round(t);
+      for (Real xi : {0.0, 3.0, -17.0, 0.49 * L, -0.49 * L}) {
+        // term n: (-1)^n exp(i 2pi n o/h) s(xi - nL), s(x) = sign i R exp(i beta_p x) where sign x > 0
+        Complex sum = 0.0;
+        for (int n = -200; n <= 200; ++n)
+          if (n != 0 && sign * (xi - n * L) > 0.0)
+            sum += (n % 2 ? -1.0 : 1.0) * std::polar(std::exp(n * p.location.imag() * L), 2.0 * pi * n * frac) *
+                   sign * I * p.residue * std::exp(I * p.location * xi);
+        CHECK(std::abs(moving_load::detail::pole_alias(r, p, xi) - sum) <= 1e-12 * std::abs(p.residue));
+      }
+    }
+  // On the axis, the principal value: the mean of the limits from either side.
+  const moving_load::detail::Pole on{Complex(0.5, 0.0), Complex(1.0, 0.5)};
+  const moving_load::detail::Pole above{Complex(0.5, 1e-12), on.residue}, below{Complex(0.5, -1e-12), on.residue};
+  const Complex mean = 0.5 * (moving_load::detail::pole_alias(r, above, 2.0) + moving_load::detail::pole_alias(r, below, 2.0));
+  CHECK(std::abs(moving_load::detail::pole_alias(r, on, 2.0) - mean) <= 1e-9 * std::abs(on.residue));
+}
+
+TEST(near_real_poles_converge_on_a_small_grid) {
+  // Fryba's beam at 1.5 times the critical speed with very light viscous damping (zeta from
+  // 1e-3 to 1e-9 of critical): the four roots of EI b^4 - m c^2 b^2 - i c_d c b + k lie within
+  // ~zeta b of the real axis, and the trailing waves hardly decay. A plain rule needs h << zeta b
+  // (at zeta = 1e-4 it stopped unconverged at N = 4194304); with the poles' aliases removed in
+  // closed form the grid is the one the rest of the integrand needs. 1e-6 of the largest |w|:
+  // the requested tolerance (the errors are ~1e-11).
+  const Real EI = 6.4e6, m = 60.0, k = 1e8;
+  const Real critical = std::pow(4.0 * k * EI / (m * m), 0.25), c = 1.5 * critical;
+  for (Real zeta : {1e-3, 1e-5, 1e-7, 1e-9}) {
+    const Real cd = 2.0 * zeta * std::sqrt(k * m);
+    const MovingLoad ml(std::make_shared<TrackGroundCoupling>(
+        TrackStack({StackNode{{EulerBeam{EI, m, 0.0}}, 0.0}}, {}), std::make_shared<ground::WinklerFoundation>(k, cd)));
+    IntegrationOptions o;
+    o.tolerance = 1e-6;
+    const Real xi[5] = {0.0, 1.5, -1.5, -20.0, 20.0};
+    Complex w[5], ref[5];
+    Real err[5], top = 0.0;
+    const auto report = ml.rail_receptance(0.0, c, xi, 5, w, err, o);
+    CHECK(report.converged);
+    CHECK(report.grid.size <= 8192);
+    for (int i = 0; i < 5; ++i) top = std::max(top, std::abs(ref[i] = fryba(EI, m, k, cd, c, xi[i])));
+    for (int i = 0; i < 5; ++i) {
+      CHECK(std::abs(w[i] - ref[i]) <= 1e-6 * top);
+      CHECK(std::abs(w[i] - ref[i]) <= err[i]);
+    }
+    // A whole line: the same aliases removed on the FFT's grid.
+    const ResponseLine line = ml.rail_line(0.0, c, 20.0, 0.5, o);
+    CHECK(line.report.converged);
+    Real worst = 0.0;
+    for (std::size_t i = 0; i < line.xi.size(); ++i)
+      worst = std::max(worst, std::abs(line.values[i] - fryba(EI, m, k, cd, c, line.xi[i])));
+    CHECK(worst <= 1e-6 * top);
+  }
+}
+
 TEST(bad_load_input_throws) {
   const MovingLoad ml(on_winkler(ballasted(), 1e8, 1e5));
   const Real xi = 0.0, bad = std::nan("");

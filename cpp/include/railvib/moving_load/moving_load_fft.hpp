@@ -106,6 +106,13 @@ inline std::size_t power_of_two_at_least(Real x) {
   return n;
 }
 
+/// A simple pole of the integrand close to the real axis: F(beta) ~ residue / (beta - location)
+/// near it (see `pole_alias` for what the rule does with it).
+struct Pole {
+  Complex location;  ///< beta_p [rad/m]
+  Complex residue;   ///< R = lim (beta - beta_p) F(beta)
+};
+
 /// A midpoint rule and its samples F(beta_j), beta_j = offset + (j - size/2 + 1/2) step.
 /// For sums at fixed points it keeps the running sums and the sample ranges not yet in them,
 /// so that doubling the range adds only the new samples.
@@ -120,6 +127,7 @@ struct Rule {
   std::ptrdiff_t singular = -1;
   std::vector<std::pair<std::size_t, std::size_t>> pending;  ///< [first, last) not yet summed
   std::vector<Complex> sums;                                 ///< sum_j F_j exp(i beta_j xi_i), unscaled
+  std::vector<Pole> poles;  ///< near-real poles whose aliases are removed in closed form
   Real beta(std::size_t j) const { return offset + (static_cast<Real>(j) - 0.5 * static_cast<Real>(size) + 0.5) * step; }
 };
 
@@ -417,8 +425,169 @@ inline Complex tail_value(const TailFit& t, Real xi, Real& error) {
   return total;
 }
 
+/// The aliases of a near-real pole, removed from the rule in closed form.
+///
+/// Why. Where the load's line omega = Omega - beta c passes close to a zero of K_R(beta, omega)
+/// that has little damping, the integrand has a simple pole R/(beta - beta_p) at a distance
+/// |Im beta_p| from the real axis, and w has the wave i R exp(i beta_p xi) on the side of the
+/// load that the sign of Im beta_p picks, decaying only as exp(-|Im beta_p xi|). Its aliases
+/// (Poisson's formula, at the top of this file) are as large as the wave until the period
+/// L = 2pi/h spans many decay lengths: a plain rule needs h well below |Im beta_p|, a grid
+/// that grows as 1/|Im beta_p|. (A passive track and ground keep such poles away from the
+/// axis. The k_G = 1/H(beta, 0, omega) of the centreline compatibility is not passive
+/// everywhere, and a zero of K_R can cross the real axis at an isolated load frequency:
+/// docs/model.md, section 7.)
+///
+/// The closed form. Let s(x) be the pole's own transform, (1/2pi) int exp(i beta x) R/(beta -
+/// beta_p) d beta = i R exp(i beta_p x) for x > 0 if Im beta_p > 0, -i R exp(i beta_p x) for
+/// x < 0 if Im beta_p < 0, zero on the other side. The infinite rule adds to it
+///   E(xi) = sum_{n != 0} (-1)^n exp(i 2pi n o/h) s(xi - n L),
+/// and for |xi| < L only the terms on the wave's side survive: a geometric series in
+/// r = -exp(i (o - beta_p) L), |r| = exp(Im beta_p L),
+///   Im beta_p > 0:  E = i R exp(i beta_p xi) / (r - 1)        (n = -1, -2, ...),
+///   Im beta_p < 0:  E = i R exp(i beta_p xi) r / (r - 1)      (n = 1, 2, ...),
+///   Im beta_p = 0:  their mean, the principal value.
+/// Subtracting E leaves the rule of the remainder F - R/(beta - beta_p), which is smooth at
+/// beta_p and whose waves decay: the rule then converges at the grid the rest of the integrand
+/// needs. Outputs are at |xi| <= L/2 (points: the first grid's L is > 4 times the farthest
+/// point; lines: the FFT grid). The exponent of r is reduced mod 2pi first: o - beta_p is
+/// ~10^6 steps at most, so the phase keeps ~1e-10.
+inline Complex pole_alias(const Rule& r, const Pole& p, Real xi) {
+  const Real t = (p.location.real() - r.offset) / r.step;  // (beta_p - o)/h
+  const Real frac = t - std::round(t);                      // exp(i (o - beta_p) L) = exp(-i 2pi frac) exp(decay)
+  const Real decay = 2.0 * pi * p.location.imag() / r.step;  // Im beta_p L
+  const Complex wave = I * p.residue;
+  if (decay > 0.0) {  // with q = 1/r: E = i R exp(i beta_p xi) q / (1 - q), |q| < 1
+    const Complex q = -std::exp(Complex(-decay, 2.0 * pi * frac));
+    return wave * -std::exp(I * p.location * xi + Complex(-decay, 2.0 * pi * frac)) / (1.0 - q);
+  }
+  const Complex rr = -std::exp(Complex(decay, -2.0 * pi * frac));
+  const Complex shifted = -std::exp(I * p.location * xi + Complex(decay, -2.0 * pi * frac));  // exp(i beta_p xi) r
+  if (decay < 0.0) return wave * shifted / (rr - 1.0);
+  return 0.5 * wave * (std::exp(I * p.location * xi) + shifted) / (rr - 1.0);
+}
+
+/// An interpolant through n samples at the Chebyshev points x_k = cos(pi (k + 1/2)/n) of
+/// [-1, 1], evaluated with its derivative at a complex t by Clenshaw's recurrence: the
+/// continuation of an analytic function off the real segment, accurate while t stays well
+/// inside the ellipse through its nearest singularity.
+struct ChebyshevInterpolant {
+  std::vector<Complex> c;
+
+  static Real node(std::size_t k, std::size_t n) { return std::cos(pi * (static_cast<Real>(k) + 0.5) / static_cast<Real>(n)); }
+
+  explicit ChebyshevInterpolant(const std::vector<Complex>& f) : c(f.size()) {
+    const std::size_t n = f.size();
+    for (std::size_t m = 0; m < n; ++m) {
+      Complex sum = 0.0;
+      for (std::size_t k = 0; k < n; ++k)
+        sum += f[k] * std::cos(pi * static_cast<Real>(m) * (static_cast<Real>(k) + 0.5) / static_cast<Real>(n));
+      c[m] = (m == 0 ? 1.0 : 2.0) * sum / static_cast<Real>(n);
+    }
+  }
+
+  /// p(t) and p'(t): b_m = c_m + 2t b_{m+1} - b_{m+2}, p = c_0 + t b_1 - b_2, differentiated.
+  void evaluate(Complex t, Complex& value, Complex& derivative) const {
+    Complex b1 = 0.0, b2 = 0.0, d1 = 0.0, d2 = 0.0;
+    for (std::size_t m = c.size() - 1; m >= 1; --m) {
+      const Complex b = c[m] + 2.0 * t * b1 - b2, d = 2.0 * b1 + 2.0 * t * d1 - d2;
+      b2 = b1;
+      b1 = b;
+      d2 = d1;
+      d1 = d;
+    }
+    value = c[0] + t * b1 - b2;
+    derivative = b1 + t * d1 - d2;
+  }
+
+  /// A zero near t0 by Newton's iteration, or nothing if it does not settle within |t| <= 2.
+  std::optional<Complex> zero(Complex t) const {
+    for (int it = 0; it < 60; ++it) {
+      Complex v, d;
+      evaluate(t, v, d);
+      if (!(std::abs(d) > 0.0)) return std::nullopt;
+      const Complex step = v / d;
+      t -= step;
+      if (!std::isfinite(t.real()) || !std::isfinite(t.imag()) || std::abs(t) > 2.0) return std::nullopt;
+      if (std::abs(step) <= 1e-14 * (1.0 + std::abs(t))) return t;
+    }
+    return std::nullopt;
+  }
+};
+
+/// The zero of K (the integrand's denominator: the condensed K_R along the load's line) near
+/// a candidate wavenumber `center`, and F's residue there, or nothing. Two Chebyshev windows
+/// of 8 points: the first of half-width `half_width` (2h: the sample that stood out is within
+/// h/2 of the pole's real part) locates the zero; the second, centred on it with half-width
+/// max(2 |Im beta_p|, half_width/32), where the continuation to beta_p is short and K nearly
+/// linear, gives it to ~1e-12 of the window (the windows span a few cells of the rule; K,
+/// unlike F, has no near-singular feature at the pole). The residue is N(beta_p)/K'(beta_p) with N = F K
+/// analytic there (N = 1 for the rail, T_G H K_R for the ground). A window that would cross
+/// `barrier` (the jump at Omega/c, where sgn(omega) switches the damping, or beta = 0) is refused:
+/// K is not analytic across it.
+inline std::optional<Pole> locate_pole(const Integrand& F, const Integrand& K, Real center, Real half_width,
+                                       Real barrier) {
+  constexpr std::size_t n = 8;
+  std::vector<Real> beta(n);
+  std::vector<Complex> k(n), f(n);
+  auto window = [&](Real mid, Real half) {
+    if (std::abs(barrier - mid) <= half) return false;
+    for (std::size_t i = 0; i < n; ++i) beta[i] = mid + half * ChebyshevInterpolant::node(i, n);
+    K(beta.data(), n, k.data());
+    return true;
+  };
+  if (!window(center, half_width)) return std::nullopt;
+  const auto first = ChebyshevInterpolant(k).zero(0.0);
+  if (!first) return std::nullopt;
+  const Complex guess = center + half_width * *first;
+  const Real half = std::max(2.0 * std::abs(guess.imag()), half_width / 32.0);
+  if (!window(guess.real(), half)) return std::nullopt;
+  const ChebyshevInterpolant denominator(k);
+  const auto t = denominator.zero(Complex(0.0, guess.imag() / half));
+  if (!t || std::abs(*t) > 1.5) return std::nullopt;
+  F(beta.data(), n, f.data());
+  for (std::size_t i = 0; i < n; ++i) f[i] *= k[i];
+  Complex kv, kd, nv, nd;
+  denominator.evaluate(*t, kv, kd);
+  ChebyshevInterpolant(f).evaluate(*t, nv, nd);
+  const Pole p{guess.real() + half * *t, nv * half / kd};
+  if (!std::isfinite(p.residue.real()) || !std::isfinite(p.residue.imag())) return std::nullopt;
+  return p;
+}
+
+/// Finds the poles the rule cannot resolve among its samples and adds them to `poles`. A pole
+/// of width |Im beta_p| below ~2h shows as a sample that stands out of those two cells away
+/// (|F| falls as 1/|beta - beta_p|: by 1.25 or more from the largest to them; a feature
+/// resolved over several cells falls less). Up to 8 such local maxima, the largest first and
+/// none within 2h of a pole already known, are refined by `locate_pole`; a pole is kept if its
+/// aliases matter to the coarse rule, exp(-|Im beta_p| L/2) > exp(-40), i.e. |Im beta_p| <
+/// 40 h/pi. Without such samples (every case without a near-real pole) nothing changes.
+inline void find_poles(const Integrand& F, const Integrand& K, const Rule& r, const Features& features,
+                       std::vector<Pole>& poles) {
+  constexpr std::size_t most = 8;
+  constexpr Real sharpness = 1.25;
+  std::vector<Real> a(r.size);  // |F_j|^2
+  for (std::size_t j = 0; j < r.size; ++j) a[j] = std::norm(r.samples[j]);
+  std::vector<std::pair<Real, std::size_t>> peaks;
+  for (std::size_t j = 2; j + 2 < r.size; ++j)
+    if (a[j] >= a[j - 1] && a[j] >= a[j + 1] && a[j] > sharpness * sharpness * std::max(a[j - 2], a[j + 2]))
+      peaks.push_back({a[j], j});
+  std::sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (peaks.size() > most) peaks.resize(most);
+  for (const auto& peak : peaks) {
+    const Real beta = r.beta(peak.second);
+    const auto known = [&](Real b) {
+      return std::any_of(poles.begin(), poles.end(), [&](const Pole& p) { return std::abs(p.location.real() - b) < 2.0 * r.step; });
+    };
+    if (known(beta)) continue;
+    const auto p = locate_pole(F, K, beta, 2.0 * r.step, features.beta_jump);
+    if (p && std::abs(p->location.imag()) < 40.0 * r.step / pi && !known(p->location.real())) poles.push_back(*p);
+  }
+}
+
 /// The rule's result at n points: (h/2pi) times the running sums (brought up to date), the jump
-/// and log corrections, and the modelled tail; range_error[i] the tail's error estimate.
+/// and log corrections, the modelled tail and the poles' aliases removed; range_error[i] the
+/// tail's error estimate.
 inline void point_values(Rule& r, const TailFit& tail, const Real* xi, std::size_t n, Complex* out, Real* range_error) {
   if (r.sums.size() != n) {
     r.sums.assign(n, Complex(0.0));
@@ -431,6 +600,7 @@ inline void point_values(Rule& r, const TailFit& tail, const Real* xi, std::size
   for (std::size_t i = 0; i < n; ++i) {
     out[i] = w * r.sums[i] + singular + tail_value(tail, xi[i], range_error[i]);
     if (r.jump >= 0) out[i] += jump_correction(r, [&](std::ptrdiff_t j) { return std::polar(1.0, r.beta(static_cast<std::size_t>(j)) * xi[i]); });
+    for (const Pole& p : r.poles) out[i] -= pole_alias(r, p, xi[i]);
   }
 }
 
@@ -466,6 +636,7 @@ inline void fft_line(const Rule& r, const TailFit& tail, Eigen::FFT<Real>& fft, 
       const Complex table[6] = {m0 * zi * zi, m0 * zi, m0, p0, p0 * z, p0 * z * z};
       out[m] += jump_correction(r, [&](std::ptrdiff_t j) { return table[j - r.jump + 3]; });
     }
+    for (const Pole& p : r.poles) out[m] -= pole_alias(r, p, xi);
   }
 }
 
@@ -480,11 +651,20 @@ struct Measured {
 /// the outputs of the rules, keeps those of the fine one, and returns what it measured; with
 /// all == false it may look at a representative subset of the outputs only (many points),
 /// and the loop measures with all == true before it stops, refining further if that says so.
+/// `denominator` (K with F = N/K) locates the poles the fine rule cannot resolve, looked for
+/// whenever the fine rule has new samples; both rules remove their aliases.
 template <class Measure>
-IntegrationReport integrate(const Integrand& F, const Features& features, WavenumberGrid start, bool adapt,
-                            const IntegrationOptions& options, Measure&& measure) {
+IntegrationReport integrate(const Integrand& F, const Integrand& denominator, const Features& features,
+                            WavenumberGrid start, bool adapt, const IntegrationOptions& options, Measure&& measure) {
   Rule fine = make_rule(F, start.step, start.size, features);
   Rule coarse = make_rule(F, 2.0 * start.step, start.size / 2, features);
+  std::vector<Pole> poles;
+  const auto look_for_poles = [&] {
+    find_poles(F, denominator, fine, features, poles);
+    fine.poles = poles;
+    coarse.poles = poles;
+  };
+  look_for_poles();
   IntegrationReport report;
   bool all = false;
   for (;;) {
@@ -514,6 +694,7 @@ IntegrationReport integrate(const Integrand& F, const Features& features, Wavenu
       coarse = std::move(fine);  // the fine rule at step h is the coarse rule of step h/2
       fine = make_rule(F, 0.5 * coarse.step, 2 * coarse.size, features);
     }
+    look_for_poles();
   }
   return report;
 }
@@ -608,11 +789,18 @@ class MovingLoad {
   }
 
  private:
-  Integrand rail_integrand(Real Omega, Real speed) const {
+  // K_R(beta, Omega - beta c): the denominator of both integrands, whose zeros are their poles.
+  Integrand denominator(Real Omega, Real speed) const {
     return [this, Omega, speed](const Real* beta, std::size_t n, Complex* out) {
       std::vector<Real> omega(n);
       for (std::size_t i = 0; i < n; ++i) omega[i] = Omega - beta[i] * speed;
       coupling_->condense(beta, omega.data(), n, out, nullptr);
+    };
+  }
+
+  Integrand rail_integrand(Real Omega, Real speed) const {
+    return [K = denominator(Omega, speed)](const Real* beta, std::size_t n, Complex* out) {
+      K(beta, n, out);
       for (std::size_t i = 0; i < n; ++i) out[i] = railvib::detail::reciprocal(out[i]);
     };
   }
@@ -718,7 +906,7 @@ class MovingLoad {
       }
       return m;
     };
-    const IntegrationReport report = detail::integrate(F, feat, start, !options.grid, options, measure);
+    const IntegrationReport report = detail::integrate(F, denominator(Omega, speed), feat, start, !options.grid, options, measure);
     // One absolute bound for all points: pointwise |w_h - w_2h| can be small by coincidence at
     // a point far from the load (convergence not yet monotone there), the maximum over the
     // points (which include the load's own, xi = 0) is not.
@@ -765,7 +953,7 @@ class MovingLoad {
       }
       return m;
     };
-    out.report = detail::integrate(F, feat, start, !options.grid, options, measure);
+    out.report = detail::integrate(F, denominator(Omega, speed), feat, start, !options.grid, options, measure);
     out.errors.assign(out.xi.size(), out.report.error());  // one absolute bound, as for points
     return out;
   }
