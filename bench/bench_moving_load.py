@@ -1,5 +1,7 @@
 """Benchmark: the moving-load rail receptances at the wheel-rail contacts of a Mk 3 coach.
 
+Usage: python bench/bench_moving_load.py [--pole-only]
+
 Two workloads on the lighter ballasted track (Sheng et al. 2004, Table 3) on a Winkler bed:
 
 1. one moving-load line: w_R at every contact offset a_j - a_k of a 4-axle coach (bogie
@@ -11,14 +13,25 @@ railvib's C++ engine is set side by side with a plain numpy implementation, writ
 the same steps: the same first grid, the same offset rule with the cell boundary at
 beta = Omega/c, the same fine and coarse rules, jump correction, modelled power-law tail and
 its error, the same adaptation, the same reuse of samples and sums. Both land on the same grids, and their results agree to
-rounding (printed). Times are the best of several repeats, on whatever else this machine is
-running; absolute figures are printed beside the ratios.
+rounding (printed). The twin has no pole search (the engine's `find_poles`): this workload has
+no near-real pole, which the agreement shows. Times are the best of several repeats, on
+whatever else this machine is running; absolute figures are printed beside the ratios.
+
+3. A near-real pole: the slab track (Table 6) on the Table 2 ground at 25 m/s, load
+   frequencies 79.7-80.1 Hz around f* = 79.8942 Hz, where a zero of K_R crosses the real
+   wavenumber axis (docs/model.md, section 7), then 70-90 Hz, and 60 and 83 m/s around their
+   crossings: |w_R| at 18.6 m ahead of and behind the load, grid, convergence and time at the
+   coupling's tolerance (1e-4), and the error against the adaptive Gauss-Legendre reference of
+   tests/reference_quadrature.py (1e-10 of |w_R(0)|), with the wheel-rail forces from both.
 """
 
 from __future__ import annotations
 
 import math
+import sys
 import time
+import warnings
+from pathlib import Path
 
 import numpy as np
 
@@ -230,7 +243,55 @@ def best_of(fn, repeats):
     return best, out
 
 
+def near_real_pole():
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from reference_quadrature import rail_receptance_reference
+
+    model = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                          rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004")))
+    tg, x = model.track_ground, model._distances
+    tolerance = model.tolerance
+    ahead, behind, under = np.argmax(x), np.argmin(x), np.argmin(np.abs(x))
+    print(f"\n3. slab track on the Table 2 ground, Mk 3 distances (to 18.6 m), tolerance {tolerance:g}")
+    tg.rail_receptance(79.9, 25.0, x, tolerance=tolerance)  # the k_G table's blocks, untimed
+
+    def row(f, c, guesses, show=True):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            t0 = time.perf_counter()
+            r = tg.rail_receptance([f], c, x, tolerance=tolerance, full_output=True)
+            t = time.perf_counter() - t0
+            forces = model.wheel_rail_response([f], c, roughness_amplitude=1.0).force[0]
+        ref, _, poles, _ = rail_receptance_reference(tg, f, c, x, guesses)
+        original = model.rail_receptance_table
+        model.rail_receptance_table = lambda frequency, speed, threads=1: ref[None, :]
+        ref_forces = model.wheel_rail_response([f], c, roughness_amplitude=1.0).force[0]
+        model.rail_receptance_table = original
+        w = r.values[0]
+        error = np.abs(w - ref).max() / abs(ref[under])
+        force = np.abs(forces - ref_forces).max() / np.abs(ref_forces).max()
+        if show:
+            print(f"   {f:8.4f} {c:4.0f} {poles[0].imag:+9.1e} {abs(w[ahead]):10.3e} {abs(w[behind]):10.3e} "
+                  f"{int(r.grid_size[0]):8d} {'yes' if r.converged[0] else 'NO ':>4s} {t * 1e3:8.1f} {error:9.1e} "
+                  f"{force:9.1e}{'  ConvergenceWarning' if caught else ''}")
+        return int(r.grid_size[0]), t, error, force, bool(r.converged[0])
+
+    print("   f [Hz]    c   Im b_p     |w(+18.6)| |w(-18.6)|        N conv    t [ms] err/|w(0)| dP/max|P|")
+    for f in (79.7, 79.8, 79.85, 79.875, 79.89, 79.894, 79.8942, 79.8945, 79.9, 79.925, 79.95, 80.0, 80.1):
+        row(f, 25.0, [-1.7108])
+    rows = [row(f, 25.0, [-1.7108, 1.7108], show=False) for f in np.arange(70.0, 90.01, 0.5)]
+    n, t, e, p, ok = (np.array(v) for v in zip(*rows))
+    print(f"   70-90 Hz every 0.5 Hz, 25 m/s: N {n.min()}-{n.max()}, total {t.sum():.2f} s, all converged: {ok.all()}, "
+          f"max error {e.max():.1e} of |w(0)|, max force difference {p.max():.1e}")
+    for c, f_star, guess in ((60.0, 70.3643, -1.7108), (83.0, 64.1017, -1.7108), (83.0, 109.3009, 1.7108)):
+        for f in (f_star - 0.05, f_star - 1e-4, f_star + 1e-4, f_star + 0.05):
+            row(f, c, [guess])
+
+
 def main():
+    if "--pole-only" in sys.argv[1:]:
+        near_real_pole()
+        return
     tg = rv.TrackGround(TRACK, GROUND)
     ref = NumpyMovingLoad(TRACK, GROUND)
     omega = 2 * math.pi * FREQUENCY
@@ -276,6 +337,8 @@ def main():
     print(f"   C++ {t_cpp:8.3f} s    numpy {t_np:8.3f} s    ratio {t_np / t_cpp:6.1f}x   "
           f"({t_cpp / FREQUENCIES.size * 1e3:.2f} ms and {t_np / FREQUENCIES.size * 1e3:.1f} ms per frequency)")
     print(f"   numpy: integrand {ref.timers['integrand']:.2f} s, sums {ref.timers['sums']:.2f} s")
+
+    near_real_pole()
 
 
 if __name__ == "__main__":

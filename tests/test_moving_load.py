@@ -13,6 +13,7 @@ from scipy.integrate import quad
 import railvib as rv
 import railvib.track.track_ground as track_ground
 from analytical_solutions import fryba_moving_constant_load, winkler_beam_static_deflection
+from reference_quadrature import locate_zero, moving_rail_stiffness, rail_receptance_reference
 
 TWO_PI = 2 * math.pi
 
@@ -315,3 +316,89 @@ def test_unconverged_grid_warns(monkeypatch):
     with pytest.warns(rv.ConvergenceWarning):
         result = tg.rail_receptance(20.0, 40.0, 0.0, full_output=True)
     assert not result.converged
+
+
+# ----------------------------------------------------------------------------- near-real poles
+# Where the load's line omega = Omega - beta c passes close to a zero of K_R with little net
+# damping, the integrand has a pole within |Im beta_p| of the real beta axis and a plain rule
+# needs a step well below |Im beta_p| (docs/model.md, section 7, "Near-real poles"). The engine
+# removes the pole's aliases in closed form instead.
+
+
+@pytest.mark.parametrize("zeta", [1e-4, 1e-7])
+def test_lightly_damped_beam_above_the_critical_speed(zeta):
+    # Fryba's beam at 1.5 c_cr with 1e-4 and 1e-7 of critical damping: the roots of its quartic
+    # lie within ~zeta |beta| of the axis and the trailing waves hardly decay (the plain rule
+    # stopped unconverged at 4194304 points from zeta = 1e-4 down). Required: the tolerance
+    # asked (1e-6 of the largest |w|), inside the returned estimate, on a grid of <= 8192 points.
+    tg, damping = beam_on_bed(zeta=zeta)
+    c = 1.5 * CRITICAL
+    x = np.array([0.0, 0.5, -1.5, 4.0, -20.0])
+    result = tg.rail_receptance(0.0, c, x, full_output=True)
+    ref = fryba_moving_constant_load(x, c, EI, MASS, K_BED, damping)
+    assert result.converged and result.grid_size <= 8192
+    assert np.all(np.abs(result.values - ref) <= 1e-6 * np.abs(ref).max())
+    assert np.all(np.abs(result.values - ref) <= result.error_estimate)
+
+
+# The slab on the Table 2 ground at 25 m/s: K_R along the load's line has a zero near beta =
+# -1.7108 rad/m (omega = 86.70 Hz, a wave running ahead at 318 m/s) that crosses the real axis at
+# f* = 79.8942 Hz (Im beta_p = +2.3e-6 rad/m at 79.894 Hz, -2.7e-6 at 79.8945, -5.8e-5 at 79.9):
+# there Im k_G < 0, the centreline compatibility's k_G = 1/H(beta, 0, omega) not being passive.
+SLAB_SPEED = 25.0
+SLAB_FREQUENCIES = (79.894, 79.8945, 79.9)  # Hz, on both sides of f*
+SLAB_POLE_GUESS = -1.7108  # rad/m
+
+
+@pytest.fixture(scope="module")
+def slab():
+    tg = rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004"))
+    return rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]), tg)
+
+
+def _slab_reference(tg, frequency, x):
+    """w_R(x) by adaptive Gauss-Legendre (tests/reference_quadrature.py), 1e-10 of |w_R(0)|."""
+    values, error, _, _ = rail_receptance_reference(tg, frequency, SLAB_SPEED, x, [SLAB_POLE_GUESS])
+    return values, error
+
+
+def test_slab_pole_converges_and_agrees_with_adaptive_quadrature(slab):
+    # At the Mk 3's distinct contact distances (out to 18.6 m), on both sides of f*: the plain
+    # rule reached 4194304 points there without converging (2.5 % of |w(0)| off at 79.8945 Hz).
+    # Required: converged (a ConvergenceWarning would fail the test: strict warnings), on a grid
+    # of <= 16384 points, and within the engine's own estimate of the independent quadrature
+    # (whose error bound, 1e-10 of |w(0)|, is added), at the default tolerance 1e-6.
+    tg, x = slab.track_ground, slab._distances
+    for f in SLAB_FREQUENCIES:
+        result = tg.rail_receptance(f, SLAB_SPEED, x, full_output=True)
+        ref, ref_error = _slab_reference(tg, f, x)
+        assert result.converged and result.grid_size <= 16384
+        assert np.all(np.abs(result.values - ref) <= result.error_estimate + ref_error)
+        assert np.all(np.abs(result.values - ref) <= 1e-6 * abs(ref[x == 0.0][0]))
+
+
+def test_slab_receptance_jumps_by_the_pole_wave_across_the_crossing(slab):
+    # As Im beta_p changes sign the wave i R exp(i beta_p xi) of the pole moves from ahead of the
+    # load (xi > 0) to behind it (-i R exp(i beta_p xi), xi < 0): w_R jumps by -i R exp(i beta_p xi)
+    # at every xi, with R and beta_p from the independent Chebyshev location. Between 79.894 and
+    # 79.8945 Hz the smooth part and the pole itself move by ~1e-4 of R (phase of beta_p at 18.6 m);
+    # 1e-3 of |R| allows for it. This is the model's (a discontinuity in the load frequency),
+    # not the integration's.
+    tg, x = slab.track_ground, slab._distances
+    below, above = tg.rail_receptance([79.894, 79.8945], SLAB_SPEED, x)
+    pole, residue = locate_zero(moving_rail_stiffness(tg, 79.89425, SLAB_SPEED), SLAB_POLE_GUESS)
+    jump = -1j * residue * np.exp(1j * pole * x)
+    assert np.all(np.abs((above - below) - jump) <= 1e-3 * abs(residue))
+    assert abs(residue) >= 0.05 * abs(below[x == 0.0][0])  # a jump worth testing: 5 % of w(0)
+
+
+def test_slab_forces_near_the_pole_agree_with_the_reference(slab, monkeypatch):
+    # The wheel-rail forces (Eq. 22) from the engine's rail receptances (the coupling's
+    # tolerance, 1e-4 of max |w_R|) and from the independent quadrature's. A relative error e in
+    # Sigma_R moves P by ~e (COUPLING_TOLERANCE): 1e-4 of the largest force.
+    model = slab
+    forces = model.wheel_rail_response(list(SLAB_FREQUENCIES), SLAB_SPEED, roughness_amplitude=1.0).force
+    table = np.array([_slab_reference(model.track_ground, f, model._distances)[0] for f in SLAB_FREQUENCIES])
+    monkeypatch.setattr(model, "rail_receptance_table", lambda frequency, speed, threads=1: table)
+    reference = model.wheel_rail_response(list(SLAB_FREQUENCIES), SLAB_SPEED, roughness_amplitude=1.0).force
+    assert np.all(np.abs(forces - reference) <= 1e-4 * np.abs(reference).max(axis=1, keepdims=True))

@@ -302,7 +302,7 @@ TEST(near_real_poles_converge_on_a_small_grid) {
   // ~zeta b of the real axis, and the trailing waves hardly decay. A plain rule needs h << zeta b
   // (at zeta = 1e-4 it stopped unconverged at N = 4194304); with the poles' aliases removed in
   // closed form the grid is the one the rest of the integrand needs. 1e-6 of the largest |w|:
-  // the requested tolerance (the errors are ~1e-11).
+  // the requested tolerance (the errors are ~3e-9 of the largest |w|, inside the estimate).
   const Real EI = 6.4e6, m = 60.0, k = 1e8;
   const Real critical = std::pow(4.0 * k * EI / (m * m), 0.25), c = 1.5 * critical;
   for (Real zeta : {1e-3, 1e-5, 1e-7, 1e-9}) {

@@ -22,7 +22,11 @@
 ///   rule's exact overshoot (h/2pi)(log 2/2)(A_+ + A_-) for F ~ A log|beta|, O(h) -> O(h^2 log h);
 /// - the tail beyond the range B = N h/2: the power law through the last samples integrated to
 ///   infinity, F ~ |beta|^-p with p read off the last octave (p = 4 for a rail: 1/(EI beta^4)),
-///   which lets B stop at ~10-30 characteristic wavenumbers instead of ~100-300.
+///   which lets B stop at ~10-30 characteristic wavenumbers instead of ~100-300;
+/// - a pole close to the real axis (a wave along the track with little net damping): its aliases,
+///   a geometric series, subtracted in closed form, so that h need not resolve its width; the
+///   pole is located from the samples that stand out of their neighbours (`pole_alias`,
+///   `find_poles`).
 ///
 /// The error estimate. Poisson's summation formula gives the plain rule's result as
 ///   sum_n (-1)^n exp(i 2 pi n o / h) w(xi - n L),  L = 2 pi / h:
