@@ -8,7 +8,10 @@ load frequency (paper Eq. 11); the receptances are the wavenumber integrals
     w_G(xi, y) = (1/2pi) int exp(i beta xi) T_G H(beta, y, Omega - beta c) d beta,
 
 evaluated in the C++ engine (``cpp/include/railvib/moving_load/moving_load_fft.hpp``) on a
-wavenumber grid chosen automatically and returned with an error estimate.
+wavenumber grid chosen automatically and returned with an error estimate. A pole of the
+integrand close to the real axis (a wave along the track with little net damping) has its
+aliases removed in closed form, so the grid need not resolve its width (docs/model.md,
+section 7, "Near-real poles").
 """
 
 from __future__ import annotations

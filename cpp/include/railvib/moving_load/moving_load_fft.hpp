@@ -454,8 +454,8 @@ inline Complex tail_value(const TailFit& t, Real xi, Real& error) {
 /// Subtracting E leaves the rule of the remainder F - R/(beta - beta_p), which is smooth at
 /// beta_p and whose waves decay: the rule then converges at the grid the rest of the integrand
 /// needs. Outputs are at |xi| <= L/2 (points: the first grid's L is > 4 times the farthest
-/// point; lines: the FFT grid). The exponent of r is reduced mod 2pi first: o - beta_p is
-/// ~10^6 steps at most, so the phase keeps ~1e-10.
+/// point; lines: the FFT grid). The exponent of r is reduced mod 2pi first: beta_p - o is at
+/// most ~10^6 steps, so the phase keeps ~1e-9.
 inline Complex pole_alias(const Rule& r, const Pole& p, Real xi) {
   const Real t = (p.location.real() - r.offset) / r.step;  // (beta_p - o)/h
   const Real frac = t - std::round(t);                      // exp(i (o - beta_p) L) = exp(-i 2pi frac) exp(decay)
@@ -504,7 +504,7 @@ struct ChebyshevInterpolant {
     derivative = b1 + t * d1 - d2;
   }
 
-  /// A zero near t0 by Newton's iteration, or nothing if it does not settle within |t| <= 2.
+  /// A zero by Newton's iteration from t, or nothing if it does not settle within |t| <= 2.
   std::optional<Complex> zero(Complex t) const {
     for (int it = 0; it < 60; ++it) {
       Complex v, d;
@@ -525,10 +525,10 @@ struct ChebyshevInterpolant {
 /// h/2 of the pole's real part) locates the zero; the second, centred on it with half-width
 /// max(2 |Im beta_p|, half_width/32), where the continuation to beta_p is short and K nearly
 /// linear, gives it to ~1e-12 of the window (the windows span a few cells of the rule; K,
-/// unlike F, has no near-singular feature at the pole). The residue is N(beta_p)/K'(beta_p) with N = F K
-/// analytic there (N = 1 for the rail, T_G H K_R for the ground). A window that would cross
-/// `barrier` (the jump at Omega/c, where sgn(omega) switches the damping, or beta = 0) is refused:
-/// K is not analytic across it.
+/// unlike F, has no near-singular feature at the pole). The residue is N(beta_p)/K'(beta_p)
+/// with N = F K analytic there (N = 1 for the rail, T_G H K_R for the ground). A window that
+/// would cross `barrier` (the jump at Omega/c, where sgn(omega) switches the damping; beta = 0
+/// for Omega = 0) is refused: K is not analytic across it.
 inline std::optional<Pole> locate_pole(const Integrand& F, const Integrand& K, Real center, Real half_width,
                                        Real barrier) {
   constexpr std::size_t n = 8;
@@ -565,7 +565,7 @@ inline std::optional<Pole> locate_pole(const Integrand& F, const Integrand& K, R
 /// resolved over several cells falls less). Up to 8 such local maxima, the largest first and
 /// none within 2h of a pole already known, are refined by `locate_pole`; a pole is kept if its
 /// aliases matter to the coarse rule, exp(-|Im beta_p| L/2) > exp(-40), i.e. |Im beta_p| <
-/// 40 h/pi. Without such samples (every case without a near-real pole) nothing changes.
+/// 40 h/pi. Where no sample stands out nothing changes, bit for bit.
 inline void find_poles(const Integrand& F, const Integrand& K, const Rule& r, const Features& features,
                        std::vector<Pole>& poles) {
   constexpr std::size_t most = 8;
