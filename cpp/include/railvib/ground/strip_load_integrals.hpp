@@ -160,6 +160,68 @@ inline void spherical_bessel_j(Real x, int count, Real* out) {
   for (int n = 0; n < count; ++n) out[n] *= scale;
 }
 
+/// @brief j_0 .. j_15 at several points x_k >= 0 at once: out[16 k + n] = j_n(x_k).
+/// The same three regimes as spherical_bessel_j (count 16), but Miller's recurrence runs on
+/// all its points in lockstep (independent chains: the processor overlaps them, where one
+/// chain waits on its own latency), starts at 16 + 8 + x rather than 16 + 24 + x (for x in
+/// [1e-4, 16] the values agree with the longer start to 3e-16 absolute; |j_n| <= 1), and is
+/// normalised without a sine or cosine by the sum rule sum_n (2n+1) j_n(x)^2 = 1, the
+/// recurrence's positive seed fixing the sign (j_n(x) > 0 for n > x, as at the start).
+/// With the seed 1e-150 nothing overflows or underflows there: the values grow by at most
+/// ~1e128 (x = 1e-4, down from n = 24) and by at least ~1e10 (x = 16, from n = 40).
+/// x > 16 takes the upward recurrence from j_0, j_1, with sin x and cos x from `sine` and
+/// `cosine` (the caller has them by angle addition); x < 1e-4 the two-term series.
+/// scratch: reused between calls (no allocation once grown).
+inline void spherical_bessel_j16(const Real* x, const Real* sine, const Real* cosine, std::size_t nx, Real* out,
+                                 std::vector<std::size_t>& scratch) {
+  constexpr int count = 16;
+  scratch.clear();
+  for (std::size_t k = 0; k < nx; ++k) {
+    Real* o = out + count * k;
+    if (x[k] < 1e-4) {
+      spherical_bessel_j(x[k], count, o);
+    } else if (x[k] > count) {
+      const Real inverse = 1.0 / x[k];
+      o[0] = sine[k] * inverse;
+      o[1] = (o[0] - cosine[k]) * inverse;
+      for (int n = 1; n + 1 < count; ++n) o[n + 1] = (2 * n + 1) * inverse * o[n] - o[n - 1];
+    } else {
+      scratch.push_back(k);
+    }
+  }
+  constexpr std::size_t lanes = 8;
+  for (std::size_t start = 0; start < scratch.size(); start += lanes) {
+    const std::size_t used = std::min(lanes, scratch.size() - start);
+    Real inverse[lanes], current[lanes], next[lanes], norm[lanes], value[count][lanes];
+    Real largest = 0.0;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const Real xl = x[scratch[start + std::min(l, used - 1)]];  // idle lanes repeat the last point
+      largest = std::max(largest, xl);
+      inverse[l] = 1.0 / xl;
+      current[l] = 1e-150;
+      next[l] = 0.0;
+      norm[l] = 0.0;
+    }
+    const int top = count + 8 + static_cast<int>(largest);
+    for (int n = top; n > 0; --n) {
+      const Real factor = 2 * n + 1;
+      for (std::size_t l = 0; l < lanes; ++l) {
+        norm[l] += factor * current[l] * current[l];  // (2n+1) j_n^2 at n
+        const Real previous = factor * inverse[l] * current[l] - next[l];  // j_{n-1}
+        next[l] = current[l];
+        current[l] = previous;
+      }
+      if (n - 1 < count)
+        for (std::size_t l = 0; l < lanes; ++l) value[n - 1][l] = current[l];
+    }
+    for (std::size_t l = 0; l < used; ++l) {
+      const Real scale = 1.0 / std::sqrt(norm[l] + current[l] * current[l]);  // + j_0^2
+      Real* o = out + count * scratch[start + l];
+      for (int n = 0; n < count; ++n) o[n] = value[n][l] * scale;
+    }
+  }
+}
+
 /// sin(u)/u, exact near 0.
 inline Real sinc(Real u) {
   if (std::abs(u) < 1e-4) return 1.0 - u * u / 6.0;
@@ -220,7 +282,12 @@ class StripLoadIntegrals {
       return report;
     }
     if (n_offsets == 0) return report;
-    Work work{beta, y, {}, {}};
+    Work work;
+    work.beta = beta;
+    work.y = y;
+    work.y_max = *std::max_element(y.begin(), y.end());
+    work.panels.reserve(64);
+    work.contributions.reserve(64 * n_offsets);
     initial_panels_(work);
     refine_(work, report);
     // Exact sums of the final panels (the running sums only steered the refinement).
@@ -260,11 +327,15 @@ class StripLoadIntegrals {
     Real error = 0.0, table_error = 0.0, magnitude = 0.0;
   };
   struct Work {
-    Real beta;
+    Real beta = 0.0;
     std::vector<Real> y;
     std::vector<Panel> panels;
     std::vector<Complex> contributions;  // panels.size() x y.size()
     Real tail_start = 0.0, tail_bound = 0.0;
+    Real y_max = 0.0;
+    // scratch of add_panel_ (kept between panels: no allocation per panel)
+    std::vector<Real> x, sine, cosine, j;
+    std::vector<std::size_t> lanes;
   };
 
   static Real checked_(Real value, const char* name) {
@@ -290,7 +361,7 @@ class StripLoadIntegrals {
   Panel make_panel_(const Work& w, Real lo, Real hi) const {
     Panel p{lo, hi, -1, false};
     const Real mid = 0.5 * (lo + hi);
-    if (mid < gamma_table_end_(w.beta)) p.source = static_cast<std::ptrdiff_t>(table_.panel_of(std::hypot(w.beta, mid)));
+    if (mid < gamma_table_end_(w.beta)) p.source = static_cast<std::ptrdiff_t>(table_.panel_of(std::sqrt(w.beta * w.beta + mid * mid)));
     p.sinc_form = mid * half_width_ < 1.0;
     return p;
   }
@@ -393,14 +464,46 @@ class StripLoadIntegrals {
     } else {
       w.panels[slot] = p;
     }
-    std::array<Real, n> j;
     // sum_n c_n int_{-1}^{1} P_n(t) f(m + h t) dt with f = cos(y .) or sin(lambda .):
     // int P_n cos(x t) = 2 (-1)^(n/2) j_n(x) (n even), int P_n sin(x t) = 2 (-1)^((n-1)/2) j_n(x) (n odd).
-    const auto moments = [&](Real x, Complex& even, Complex& odd) {
-      detail::spherical_bessel_j(x, n, j.data());
+    // The signed coefficients once; the j_n of every argument x of the panel at once.
+    std::array<Complex, n> signed_c;
+    for (int k = 0; k < n; ++k) signed_c[k] = ((k / 2) % 2 ? -2.0 : 2.0) * c[k];
+    // The arguments x, per offset: y h (form 1); b h (form 2, y = 0); (b + y) h and, unless
+    // y = b, |b - y| h (form 2). Their sines and cosines (needed where x > 16, the upward
+    // recurrence) by angle addition from those of b h and y h.
+    w.x.clear();
+    w.sine.clear();
+    w.cosine.clear();
+    const Real bh = b * h;
+    const bool any_upward = (b + w.y_max) * h > n;
+    const Real sbh = any_upward ? std::sin(bh) : 0.0, cbh = any_upward ? std::cos(bh) : 1.0;
+    for (std::size_t q = 0; q < ny; ++q) {
+      const Real y = w.y[q], yh = y * h;
+      const bool upward = (p.sinc_form ? yh : (b + y) * h) > n;
+      const Real syh = upward && y != 0.0 ? std::sin(yh) : 0.0, cyh = upward && y != 0.0 ? std::cos(yh) : 1.0;
+      const auto lane = [&](Real x, Real sine, Real cosine) {
+        w.x.push_back(x);
+        w.sine.push_back(sine);
+        w.cosine.push_back(cosine);
+      };
+      if (p.sinc_form) {
+        lane(yh, syh, cyh);
+      } else if (y == 0.0) {
+        lane(bh, sbh, cbh);
+      } else {
+        lane((b + y) * h, sbh * cyh + cbh * syh, cbh * cyh - sbh * syh);
+        if (y != b) lane(std::abs(b - y) * h, (b > y ? 1.0 : -1.0) * (sbh * cyh - cbh * syh), cbh * cyh + sbh * syh);
+      }
+    }
+    w.j.resize(n * w.x.size());
+    detail::spherical_bessel_j16(w.x.data(), w.sine.data(), w.cosine.data(), w.x.size(), w.j.data(), w.lanes);
+    std::size_t next_lane = 0;
+    const auto moments = [&](Complex& even, Complex& odd) {
+      const Real* j = &w.j[n * next_lane++];
       even = odd = 0.0;
-      for (int k = 0; k < n; k += 2) even += ((k / 2) % 2 ? -2.0 : 2.0) * j[k] * c[k];
-      for (int k = 1; k < n; k += 2) odd += (((k - 1) / 2) % 2 ? -2.0 : 2.0) * j[k] * c[k];
+      for (int k = 0; k < n; k += 2) even += j[k] * signed_c[k];
+      for (int k = 1; k < n; k += 2) odd += j[k] * signed_c[k];
     };
     // Phases at the panel centre: sin((b +- y) m) and cos((b +- y) m) from those of b m and y m.
     const Real sb = std::sin(b * m), cb = std::cos(b * m);
@@ -410,19 +513,19 @@ class StripLoadIntegrals {
       const Real sy = y == 0.0 ? 0.0 : std::sin(y * m), cy = y == 0.0 ? 1.0 : std::cos(y * m);
       if (p.sinc_form) {
         // cos(y (m + h t)) = cos(y m) cos(y h t) - sin(y m) sin(y h t)
-        moments(y * h, even, odd);
+        moments(even, odd);
         sum = cy * even - sy * odd;
       } else if (y == 0.0) {
-        moments(b * h, even, odd);  // both sines are sin(b gamma)
+        moments(even, odd);  // both sines are sin(b gamma)
         sum = 2.0 * (sb * even + cb * odd);
       } else {
         // sin(l (m + h t)) = sin(l m) cos(l h t) + cos(l m) sin(l h t), l = b + y and b - y
-        moments((b + y) * h, even, odd);
+        moments(even, odd);
         sum = (sb * cy + cb * sy) * even + (cb * cy - sb * sy) * odd;
         if (y != b) {
           // sin((b - y)(m + h t)) with b - y = sign l: sin((b - y) m) cos(l h t) + sign cos((b - y) m) sin(l h t)
           const Real sign = b > y ? 1.0 : -1.0;
-          moments(std::abs(b - y) * h, even, odd);
+          moments(even, odd);
           sum += (sb * cy - cb * sy) * even + sign * (cb * cy + sb * sy) * odd;
         }
       }
