@@ -69,9 +69,16 @@ def test_table_symmetries_and_fallbacks(table):
     # outside the table (beta/omega below 1e-5 rad/m / 1 kHz, f > 1 kHz, f < 1e-4 Hz) the
     # exact ground answers
     assert np.array_equal(k[3:], exact.stiffness(beta=beta[3:], omega=omega[3:]))
-    # a batch at one frequency (a stationary load) is exact
-    same = np.full(3, 2 * np.pi * 16.0)
-    assert np.array_equal(table.stiffness(beta=beta[:3], omega=same), exact.stiffness(beta=beta[:3], omega=same))
+    # a batch of 16 pairs or more at one frequency (a stationary load) is exact: one
+    # kappa-table serves them all
+    same = np.full(16, 2 * np.pi * 16.0)
+    many = np.linspace(0.1, 2.0, 16)
+    assert np.array_equal(table.stiffness(beta=many, omega=same), exact.stiffness(beta=many, omega=same))
+    # a smaller one (the one-pair probe of every moving-load line) is interpolated, exactly
+    # as the same pairs in a batch of several frequencies
+    few = table.stiffness(beta=beta[:3], omega=same[:3])
+    mixed = table.stiffness(beta=np.append(beta[:3], 1.0), omega=np.append(same[:3], 1.001 * same[0]))[:-1]
+    assert np.array_equal(few, mixed)
 
 
 def test_tabulated_rail_stiffness_along_a_moving_line_matches_the_exact_ground(lighter_on_table2):

@@ -98,6 +98,15 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     omegas_.resize(J + 1);
     for (int j = 0; j <= J; ++j) omegas_[j] = omega_min_ * std::exp(j * log_omega_ratio_);
     omega_max_ = omegas_.back();
+    log_omega_min_ = std::log(omega_min_);
+    slowness_denominators_.resize(4 * (slowness_.size() - 3));
+    for (std::size_t m = 0; m + 3 < slowness_.size(); ++m)
+      for (std::size_t a = 0; a < 4; ++a) {
+        Real d = 1.0;
+        for (std::size_t b = 0; b < 4; ++b)
+          if (b != a) d *= log_slowness_[m + a] - log_slowness_[m + b];
+        slowness_denominators_[4 * m + a] = 1.0 / d;
+      }
     blocks_per_row_ = (slowness_.size() + block - 1) / block;
     blocks_.resize(omegas_.size() * blocks_per_row_);
     ready_ = std::make_unique<std::atomic<bool>[]>(blocks_.size());
@@ -195,11 +204,13 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     }
     std::vector<Complex> exact(b.size());
     exact_->displacement(b.data(), w.data(), b.size(), 0.0, exact.data());
-    ensure_blocks(b.data(), w.data(), w.size());
+    std::vector<Stencil> stencils;
+    for (std::size_t p = 0; p < b.size(); ++p) stencils.push_back(stencil(b[p], w[p]));
+    ensure_blocks(stencils);
     Real worst = 0.0;
     for (std::size_t p = 0; p < b.size(); ++p) {
       Real scale = 0.0;
-      const Complex h = interpolate(b[p], w[p], &scale);
+      const Complex h = interpolate(stencils[p], w[p] < 0.0, &scale);
       worst = std::max(worst, std::abs(h - exact[p]) / scale);
     }
     return worst;
@@ -214,23 +225,70 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   }
 
 
-  /// H(beta, 0, omega) for n pairs: interpolated where tabulated, else (and for a batch at
-  /// one frequency: a stationary load, a fixed-point spectrum, where it is cheap) exact.
+  /// Where a pair reads the table: the first of its 4 x 4 nodes (slowness m0, row j0) and
+  /// the Lagrange weights in ln s and in the row index.
+  struct Stencil {
+    int m0, j0;
+    Real slowness_weight[4], row_weight[4];
+  };
+
+  /// A batch of pairs at one frequency goes to the exact ground (one kappa-table serves them
+  /// all: a stationary load, a fixed-point spectrum) from this size on; smaller ones (a probe
+  /// of one pair, as every moving-load line makes) are interpolated where tabulated: a
+  /// kappa-table costs 1-2 ms, an interpolation ~0.1 us.
+  static constexpr std::size_t exact_batch = 16;
+
+  /// The stencil of a tabulated pair (beta >= 0 or not; |omega| in the table's range).
+  Stencil stencil(Real beta, Real omega) const {
+    Stencil st;
+    const Real log_w = std::log(std::abs(omega));
+    const Real v = (log_w - log_omega_min_) / log_omega_ratio_;  // the row index, fractional
+    const Real log_s = std::log(std::abs(beta)) - log_w;
+    st.j0 = stencil_base(v, static_cast<int>(omegas_.size()));
+    st.m0 = slowness_base(log_s);
+    // rows at integer v: w_a = prod_{b != a} (v - j0 - b) / (a - b), denominators -6, 2, -2, 6
+    const Real t = v - st.j0, t0 = t, t1 = t - 1.0, t2 = t - 2.0, t3 = t - 3.0;
+    st.row_weight[0] = -t1 * t2 * t3 / 6.0;
+    st.row_weight[1] = t0 * t2 * t3 / 2.0;
+    st.row_weight[2] = -t0 * t1 * t3 / 2.0;
+    st.row_weight[3] = t0 * t1 * t2 / 6.0;
+    const Real* xs = &log_slowness_[static_cast<std::size_t>(st.m0)];
+    const Real* inverse = &slowness_denominators_[4 * static_cast<std::size_t>(st.m0)];
+    const Real d0 = log_s - xs[0], d1 = log_s - xs[1], d2 = log_s - xs[2], d3 = log_s - xs[3];
+    st.slowness_weight[0] = d1 * d2 * d3 * inverse[0];
+    st.slowness_weight[1] = d0 * d2 * d3 * inverse[1];
+    st.slowness_weight[2] = d0 * d1 * d3 * inverse[2];
+    st.slowness_weight[3] = d0 * d1 * d2 * inverse[3];
+    return st;
+  }
+
+  /// H(beta, 0, omega) for n pairs: interpolated where tabulated, else (and for a batch of
+  /// exact_batch pairs or more at one frequency) exact.
   void centreline(const Real* beta, const Real* omega, std::size_t n, Complex* out) const {
     if (n == 0) return;
-    if (std::all_of(omega, omega + n, [&](Real w) { return w == omega[0]; })) {
+    if (n >= exact_batch && std::all_of(omega, omega + n, [&](Real w) { return w == omega[0]; })) {
       exact_->displacement(beta, omega, n, 0.0, out);
       return;
     }
-    std::vector<std::size_t> exact_pairs;
+    std::vector<std::size_t> exact_pairs, tabulated_pairs;
+    std::vector<Stencil> stencils;
+    tabulated_pairs.reserve(n);
+    stencils.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(beta[i]) || !std::isfinite(omega[i]))
         throw std::invalid_argument("beta and omega must be finite");
-      if (!tabulated(beta[i], omega[i])) exact_pairs.push_back(i);
+      if (!tabulated(beta[i], omega[i])) {
+        exact_pairs.push_back(i);
+        continue;
+      }
+      tabulated_pairs.push_back(i);
+      stencils.push_back(stencil(beta[i], omega[i]));
     }
-    ensure_blocks(beta, omega, n);
-    for (std::size_t i = 0; i < n; ++i)
-      if (tabulated(beta[i], omega[i])) out[i] = interpolate(std::abs(beta[i]), omega[i]);
+    ensure_blocks(stencils);
+    for (std::size_t t = 0; t < stencils.size(); ++t) {
+      const std::size_t i = tabulated_pairs[t];
+      out[i] = interpolate(stencils[t], omega[i] < 0.0);
+    }
     if (!exact_pairs.empty()) {
       std::vector<Real> b(exact_pairs.size()), w(exact_pairs.size());
       std::vector<Complex> h(exact_pairs.size());
@@ -243,16 +301,12 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     }
   }
 
-  /// Builds every block the tabulated pairs of a batch will read.
-  void ensure_blocks(const Real* beta, const Real* omega, std::size_t n) const {
-    const int rows = static_cast<int>(omegas_.size());
+  /// Builds every block the stencils will read.
+  void ensure_blocks(const std::vector<Stencil>& stencils) const {
     std::vector<std::size_t> wanted;  // j * blocks_per_row_ + k
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!tabulated(beta[i], omega[i])) continue;
-      const int j0 = stencil_base(std::log(std::abs(omega[i]) / omega_min_) / log_omega_ratio_, rows);
-      const int m0 = slowness_base(std::log(std::abs(beta[i]) / std::abs(omega[i])));
-      const std::size_t k0 = static_cast<std::size_t>(m0) / block, k1 = static_cast<std::size_t>(m0 + 3) / block;
-      for (int j = j0; j < j0 + 4; ++j)
+    for (const Stencil& st : stencils) {
+      const std::size_t k0 = static_cast<std::size_t>(st.m0) / block, k1 = static_cast<std::size_t>(st.m0 + 3) / block;
+      for (int j = st.j0; j < st.j0 + 4; ++j)
         for (std::size_t k = k0; k <= k1; ++k) {
           const std::size_t index = static_cast<std::size_t>(j) * blocks_per_row_ + k;
           if (!ready_[index].load(std::memory_order_acquire)) wanted.push_back(index);  // usually none
@@ -347,34 +401,30 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     return static_cast<int>(railvib::detail::stencil_start(log_slowness_.data(), log_slowness_.size(), log_s, 4));
   }
 
-  /// Bicubic interpolation of H in (ln s, ln |omega|), s = beta/|omega|; its blocks must
-  /// exist. beta >= 0. scale, if not null, receives the largest |H| of the 16 nodes read.
-  Complex interpolate(Real beta, Real omega, Real* scale = nullptr) const {
-    const Real log_s = std::log(beta / std::abs(omega));
-    const Real v = std::log(std::abs(omega) / omega_min_) / log_omega_ratio_;
-    const int m0 = slowness_base(log_s);
-    const int j0 = stencil_base(v, static_cast<int>(omegas_.size()));
-    Real wb[4], ww[4];
-    const Real rows[4] = {Real(j0), Real(j0 + 1), Real(j0 + 2), Real(j0 + 3)};  // v is the row index
-    railvib::detail::lagrange_weights(log_s, &log_slowness_[static_cast<std::size_t>(m0)], 4, wb);
-    railvib::detail::lagrange_weights(v, rows, 4, ww);
+  /// Bicubic interpolation of H in (ln s, ln |omega|), s = beta/|omega|, on a stencil whose
+  /// blocks exist (conjugated for omega < 0). scale, if not null, receives the largest |H| of
+  /// the 16 nodes read.
+  Complex interpolate(const Stencil& st, bool negative, Real* scale = nullptr) const {
     Complex sum = 0.0;
+    const std::size_t m0 = static_cast<std::size_t>(st.m0);
     for (int a = 0; a < 4; ++a) {
-      const std::size_t row = static_cast<std::size_t>(j0 + a) * blocks_per_row_;
+      const std::size_t row = static_cast<std::size_t>(st.j0 + a) * blocks_per_row_;
       Complex along = 0.0;
-      for (int c = 0; c < 4; ++c) {
-        const std::size_t m = static_cast<std::size_t>(m0 + c);
-        const Complex node = blocks_[row + m / block][m % block];
-        along += wb[c] * node;
+      for (std::size_t c = 0; c < 4; ++c) {
+        const std::size_t m = m0 + c, k = m / block;
+        const Complex node = blocks_[row + k][m - k * block];
+        along += st.slowness_weight[c] * node;
         if (scale) *scale = std::max(*scale, std::abs(node));
       }
-      sum += ww[a] * along;
+      sum += st.row_weight[a] * along;
     }
-    return omega < 0.0 ? std::conj(sum) : sum;
+    return negative ? std::conj(sum) : sum;
   }
 
   std::shared_ptr<const LayeredGroundUnderTrack> exact_;
   std::vector<Real> slowness_, log_slowness_;
+  std::vector<Real> slowness_denominators_;  // 1 / prod_{b != a} (ln s_{m+a} - ln s_{m+b}), 4 per stencil start m
+  Real log_omega_min_ = 0.0;
   Real log_omega_ratio_ = 0.0, omega_min_, omega_max_;
   std::vector<Real> omegas_;
   std::size_t blocks_per_row_ = 0;
