@@ -1,4 +1,6 @@
 // The wheel-rail coupling of a train (cpp/include/railvib/vehicle/wheel_rail_coupling.hpp).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -11,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "numpy_pairs.hpp"
+#include "railvib/detail/small_linear_solve.hpp"
 #include "railvib/vehicle/wheel_rail_coupling.hpp"
 
 namespace py = pybind11;
@@ -21,43 +24,65 @@ using railvib::bindings::RealArray;
 using ComplexArray = py::array_t<Complex, py::array::c_style | py::array::forcecast>;
 using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
 
+namespace {
+
+/// The train and the rail table of coupling_matrices / reduced_forces, checked.
+struct Coupling {
+  railvib::vehicle::TrainLayout train;
+  railvib::vehicle::RailTable rail;
+  std::size_t n, M;
+};
+
+Coupling read_coupling(const RealArray& omega, Real speed, const RealArray& positions, const IndexArray& distance_index,
+                       const RealArray& contact_compliance,
+                       const std::vector<std::pair<std::size_t, ComplexArray>>& blocks,
+                       const RealArray& table_frequency, const ComplexArray& table) {
+  Coupling out;
+  const std::size_t n = out.n = length_of(omega, "omega"), M = out.M = length_of(positions, "positions");
+  if (!(std::isfinite(speed) && speed > 0.0)) throw std::invalid_argument("speed [m/s] must be finite and > 0");
+  railvib::vehicle::TrainLayout& train = out.train;
+  train.positions.assign(positions.data(), positions.data() + M);
+  if (distance_index.ndim() != 2 || static_cast<std::size_t>(distance_index.shape(0)) != M ||
+      static_cast<std::size_t>(distance_index.shape(1)) != M)
+    throw std::invalid_argument("distance_index must be M x M");
+  for (std::size_t q = 0; q < M * M; ++q) {
+    if (distance_index.data()[q] < 0) throw std::invalid_argument("distance_index must be >= 0");
+    train.distance_index.push_back(static_cast<std::size_t>(distance_index.data()[q]));
+  }
+  if (length_of(contact_compliance, "contact_compliance") != M)
+    throw std::invalid_argument("contact_compliance must have one value per axle");
+  train.contact_compliance.assign(contact_compliance.data(), contact_compliance.data() + M);
+  for (const auto& [start, block] : blocks) {
+    if (block.ndim() != 3 || static_cast<std::size_t>(block.shape(0)) != n || block.shape(1) != block.shape(2))
+      throw std::invalid_argument("each vehicle block must be (n_omega, k, k)");
+    train.blocks.push_back({start, static_cast<std::size_t>(block.shape(1)), block.data()});
+  }
+  if (table.ndim() != 2 || static_cast<std::size_t>(table.shape(0)) != length_of(table_frequency, "table_frequency"))
+    throw std::invalid_argument("table must be (n_table_frequency, n_distances)");
+  const std::size_t rows = static_cast<std::size_t>(table.shape(0));
+  if (rows == 0) throw std::invalid_argument("the rail receptance table must not be empty");
+  out.rail = railvib::vehicle::RailTable{{}, table.data(), static_cast<std::size_t>(table.shape(1))};
+  for (std::size_t r = 0; r < rows; ++r) {
+    const Real f = table_frequency.data()[r];
+    if (!(f > 0.0) || (r > 0 && !(f > table_frequency.data()[r - 1])))
+      throw std::invalid_argument("table_frequency must be positive and increasing");
+    out.rail.log_frequency.push_back(std::log(f));
+  }
+  train.validate(out.rail.distances);
+  return out;
+}
+
+}  // namespace
+
 void register_vehicle(py::module_& m) {
   m.def(
       "coupling_matrices",
       [](const RealArray& omega, Real speed, const RealArray& positions, const IndexArray& distance_index,
          const RealArray& contact_compliance, const std::vector<std::pair<std::size_t, ComplexArray>>& blocks,
          const RealArray& table_frequency, const ComplexArray& table) {
-        const std::size_t n = length_of(omega, "omega"), M = length_of(positions, "positions");
-        if (!(std::isfinite(speed) && speed > 0.0)) throw std::invalid_argument("speed [m/s] must be finite and > 0");
-        railvib::vehicle::TrainLayout train;
-        train.positions.assign(positions.data(), positions.data() + M);
-        if (distance_index.ndim() != 2 || static_cast<std::size_t>(distance_index.shape(0)) != M ||
-            static_cast<std::size_t>(distance_index.shape(1)) != M)
-          throw std::invalid_argument("distance_index must be M x M");
-        for (std::size_t q = 0; q < M * M; ++q) {
-          if (distance_index.data()[q] < 0) throw std::invalid_argument("distance_index must be >= 0");
-          train.distance_index.push_back(static_cast<std::size_t>(distance_index.data()[q]));
-        }
-        if (length_of(contact_compliance, "contact_compliance") != M)
-          throw std::invalid_argument("contact_compliance must have one value per axle");
-        train.contact_compliance.assign(contact_compliance.data(), contact_compliance.data() + M);
-        for (const auto& [start, block] : blocks) {
-          if (block.ndim() != 3 || static_cast<std::size_t>(block.shape(0)) != n || block.shape(1) != block.shape(2))
-            throw std::invalid_argument("each vehicle block must be (n_omega, k, k)");
-          train.blocks.push_back({start, static_cast<std::size_t>(block.shape(1)), block.data()});
-        }
-        if (table.ndim() != 2 || static_cast<std::size_t>(table.shape(0)) != length_of(table_frequency, "table_frequency"))
-          throw std::invalid_argument("table must be (n_table_frequency, n_distances)");
-        const std::size_t rows = static_cast<std::size_t>(table.shape(0));
-        if (rows == 0) throw std::invalid_argument("the rail receptance table must not be empty");
-        railvib::vehicle::RailTable rail{{}, table.data(), static_cast<std::size_t>(table.shape(1))};
-        for (std::size_t r = 0; r < rows; ++r) {
-          const Real f = table_frequency.data()[r];
-          if (!(f > 0.0) || (r > 0 && !(f > table_frequency.data()[r - 1])))
-            throw std::invalid_argument("table_frequency must be positive and increasing");
-          rail.log_frequency.push_back(std::log(f));
-        }
-        train.validate(rail.distances);
+        const Coupling k = read_coupling(omega, speed, positions, distance_index, contact_compliance, blocks,
+                                         table_frequency, table);
+        const std::size_t n = k.n, M = k.M;
         py::array_t<Complex> C({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M), static_cast<py::ssize_t>(M)});
         py::array_t<Complex> e({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
         Complex* c_out = C.mutable_data();
@@ -67,7 +92,7 @@ void register_vehicle(py::module_& m) {
           py::gil_scoped_release release;
           using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
           for (std::size_t i = 0; i < n; ++i)
-            railvib::vehicle::coupling_matrix(train, rail, w, i, speed, Eigen::Map<RowMajor>(c_out + i * M * M, M, M),
+            railvib::vehicle::coupling_matrix(k.train, k.rail, w, i, speed, Eigen::Map<RowMajor>(c_out + i * M * M, M, M),
                                               Eigen::Map<Eigen::VectorXcd>(e_out + i * M, M));
         }
         return py::make_tuple(C, e);
@@ -75,4 +100,55 @@ void register_vehicle(py::module_& m) {
       py::arg("omega"), py::arg("speed"), py::arg("positions"), py::arg("distance_index"),
       py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
       "(C (n_omega, M, M), e (n_omega, M)): Sigma_T + Sigma_R + diag(1/k_H) and exp(-i Omega a / c) (Eq. 22)");
+
+  m.def(
+      "reduced_forces",
+      [](const RealArray& omega, Real speed, const RealArray& positions, const IndexArray& distance_index,
+         const RealArray& contact_compliance, const std::vector<std::pair<std::size_t, ComplexArray>>& blocks,
+         const RealArray& table_frequency, const ComplexArray& table) {
+        const Coupling k = read_coupling(omega, speed, positions, distance_index, contact_compliance, blocks,
+                                         table_frequency, table);
+        const std::size_t n = k.n, M = k.M;
+        py::array_t<Complex> Q({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
+        Complex* q_out = Q.mutable_data();
+        const Real* w = omega.data();
+        {
+          py::gil_scoped_release release;
+          std::vector<Complex> C(M * M), e(M);
+          for (std::size_t i = 0; i < n; ++i)
+            railvib::vehicle::reduced_forces(k.train, k.rail, w, i, speed, C.data(), e.data(), q_out + i * M);
+        }
+        return Q;
+      },
+      py::arg("omega"), py::arg("speed"), py::arg("positions"), py::arg("distance_index"),
+      py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
+      "Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)");
+
+  m.def(
+      "solve",
+      [](const ComplexArray& matrices, const ComplexArray& rhs) {
+        if (matrices.ndim() != 3 || matrices.shape(1) != matrices.shape(2))
+          throw std::invalid_argument("matrices must be (n, N, N)");
+        if (rhs.ndim() != 3 || rhs.shape(0) != matrices.shape(0) || rhs.shape(1) != matrices.shape(1))
+          throw std::invalid_argument("rhs must be (n, N, K) with the matrices' n and N");
+        const std::size_t n = static_cast<std::size_t>(matrices.shape(0));
+        const int N = static_cast<int>(matrices.shape(1)), K = static_cast<int>(rhs.shape(2));
+        py::array_t<Complex> X({rhs.shape(0), rhs.shape(1), rhs.shape(2)});
+        Complex* x = X.mutable_data();
+        const Complex* a = matrices.data();
+        const Complex* b = rhs.data();
+        {
+          py::gil_scoped_release release;
+          std::copy(b, b + n * N * K, x);
+          std::vector<Complex> A(static_cast<std::size_t>(N) * N);
+          for (std::size_t i = 0; i < n; ++i) {
+            std::copy(a + i * N * N, a + (i + 1) * N * N, A.begin());
+            railvib::detail::solve_in_place(A.data(), x + i * N * K, N, K);
+          }
+        }
+        return X;
+      },
+      py::arg("matrices"), py::arg("rhs"),
+      "X (n, N, K) solving matrices[i] X[i] = rhs[i] (partial pivoting; small N, where a batched LAPACK call pays "
+      "more per matrix than for the arithmetic)");
 }

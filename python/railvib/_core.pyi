@@ -237,6 +237,21 @@ def coupling_matrices(
     """(C (n_omega, M, M), e (n_omega, M)): Sigma_T + Sigma_R + diag(1/k_H) and exp(-i Omega a / c) (Eq. 22);
     distance_index (M, M), blocks [(first axle, (n_omega, k, k))], table (n_table_frequency, n_distances)"""
 
+def reduced_forces(
+    omega: ArrayLike,
+    speed: float,
+    positions: ArrayLike,
+    distance_index: ArrayLike,
+    contact_compliance: ArrayLike,
+    blocks: Sequence[tuple[int, ArrayLike]],
+    table_frequency: ArrayLike,
+    table: ArrayLike,
+) -> NDArray[numpy.complex128]:
+    """Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)"""
+
+def solve(matrices: ArrayLike, rhs: ArrayLike) -> NDArray[numpy.complex128]:
+    """X (n, N, K) solving matrices[i] X[i] = rhs[i] (partial pivoting; small N, where a batched LAPACK call pays more per matrix than for the arithmetic)"""
+
 # Ctrl-C and progress (bindings/interruptible.hpp): every long call runs under an interrupt
 # hook that, on the main thread every ~50 ms, runs Python's signal handlers and the callback.
 def set_stop_all(stop: bool) -> None:

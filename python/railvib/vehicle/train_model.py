@@ -37,6 +37,7 @@ from ..checks import finite_array, finite_number
 from ..conventions import TWO_PI
 from ..track.track_ground import TrackGround
 from .train import Train
+from .vehicle import ENGINE_SOLVE_ORDER, solve_batched
 
 if TYPE_CHECKING:  # annotations only
     from ..prediction.passby import Passby
@@ -95,7 +96,7 @@ def _excitation_frequencies(frequency) -> np.ndarray:
 
 def _solve(coupling: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """Solve a batch of (M, M) systems against (M,) right-hand sides: (n, M, M), (n, M) -> (n, M)."""
-    return np.linalg.solve(coupling, rhs[..., None])[..., 0]
+    return solve_batched(coupling, rhs[..., None])[..., 0]
 
 
 class TrainModel:
@@ -191,9 +192,11 @@ class TrainModel:
         n_distances) on the positive, increasing ``table_frequency`` [Hz]; the train receptance
         and the phases are exact at every omega. Substituting P = Q exp(i beta a) in Eq. 22
         gives Q = -e o C^-1 conj(e) with e_l = exp(-i beta a_l): the fast phase of the
-        roughness along the train drops out of Q. C assembled in the engine
-        (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``), the dense solves batched by
-        LAPACK (faster than Eigen's LU for the 40 x 40 of a 10-coach train).
+        roughness along the train drops out of Q. C assembled and, up to
+        ENGINE_SOLVE_ORDER axles, solved node by node in the engine
+        (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``: no per-matrix overhead, no
+        (n, M, M) array); for longer trains the dense solves are batched by LAPACK (faster than
+        elimination in the engine for the 40 x 40 of a 10-coach train).
 
         Cubic in ln f, not linear: the rail receptance between axles far apart turns its phase
         at up to ~1 rad/Hz (waves behind the load, 5-50 Hz at 60 m/s); at 40 points per decade
@@ -209,12 +212,14 @@ class TrainModel:
             start += vehicle.number_of_wheelsets
         with np.errstate(divide="ignore"):
             compliance = np.where(np.isinf(self._contact), 0.0, 1.0 / self._contact)
-        coupling, e = _core.coupling_matrices(
-            omega=omega, speed=float(speed), positions=self._positions, distance_index=self._distance_index,
-            contact_compliance=compliance, blocks=blocks,
-            table_frequency=np.ascontiguousarray(table_frequency, dtype=float),
-            table=np.ascontiguousarray(table_values, dtype=complex))
-        return -e * _solve(coupling, np.conj(e))
+        arguments = dict(omega=omega, speed=float(speed), positions=self._positions,
+                         distance_index=self._distance_index, contact_compliance=compliance, blocks=blocks,
+                         table_frequency=np.ascontiguousarray(table_frequency, dtype=float),
+                         table=np.ascontiguousarray(table_values, dtype=complex))
+        if self._positions.size <= ENGINE_SOLVE_ORDER:
+            return _core.reduced_forces(**arguments)
+        coupling, e = _core.coupling_matrices(**arguments)
+        return -e * np.linalg.solve(coupling, np.conj(e)[..., None])[..., 0]
 
     def predict(self, speed: float, distances: ArrayLike, roughness: RoughnessSpectrum, **options) -> Prediction:
         """Ground vibration at fixed points beside the track (paper Eq. 24-35):

@@ -25,6 +25,7 @@ from typing import Union
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import _core
 from ..conventions import angular_frequency
 from .hertz_contact import HertzContact
 
@@ -42,6 +43,22 @@ def checked_frequencies(frequency) -> np.ndarray:
                          "(K_V has rigid-body modes), so its receptance is infinite at 0 Hz")
     return f
 
+
+
+#: Above this order the batched systems go to LAPACK (numpy), below to the engine's
+#: elimination: for the 10 x 10 of a bogie vehicle (4 right-hand sides) numpy's batched solve
+#: pays ~10 us a matrix in per-matrix overhead, the engine ~1 us in all; LAPACK's blocked
+#: kernels win from about 30 x 30 on.
+ENGINE_SOLVE_ORDER = 24
+
+
+def solve_batched(matrices: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """X (n, N, K) with matrices[i] X[i] = rhs[i] for (n, N, N) and (n, N, K) complex arrays:
+    partial pivoting in the engine for N <= ENGINE_SOLVE_ORDER, else LAPACK."""
+    if matrices.shape[-1] <= ENGINE_SOLVE_ORDER:
+        return _core.solve(matrices=np.ascontiguousarray(matrices, dtype=complex),
+                           rhs=np.ascontiguousarray(rhs, dtype=complex))
+    return np.linalg.solve(matrices, rhs)
 
 
 class Vehicle:
@@ -95,8 +112,8 @@ class Vehicle:
         mass, force = self._mass(), self._force()
         dynamic = self._stiffness(w) - (w * w)[:, None, None] * mass
         rhs = np.broadcast_to(force, (w.size,) + force.shape).astype(complex)
-        response = np.linalg.solve(dynamic, rhs)
-        sigma = np.einsum("ia,mib->mab", force, response)
+        response = solve_batched(dynamic, rhs)
+        sigma = force.T @ response  # (m, N, N): the wheelsets' rows of the response
         return sigma.reshape(f.shape + (force.shape[1],) * 2)
 
     @property

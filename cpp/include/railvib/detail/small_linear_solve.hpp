@@ -9,6 +9,7 @@
 /// of partial pivoting.
 
 #include <cmath>
+#include <utility>
 
 #include "railvib/detail/special_functions.hpp"
 #include "railvib/types.hpp"
@@ -49,6 +50,42 @@ Eigen::Matrix<Complex, N, M> solve(Eigen::Matrix<Complex, N, N> A, Eigen::Matrix
     }
   }
   return B;
+}
+
+/// @brief The same elimination for a system of any size, in place: A (N x N, row-major) is
+/// destroyed and B (N x M, row-major) overwritten with X. For the many small systems of the
+/// wheel-rail forces and the vehicles' receptances (N ~ 4-20), where a batched LAPACK call
+/// pays more for its per-matrix overhead than for the arithmetic.
+inline void solve_in_place(Complex* A, Complex* B, int N, int M) {
+  for (int col = 0; col < N; ++col) {
+    int pivot = col;
+    Real largest = magnitude_l1(A[col * N + col]);
+    for (int row = col + 1; row < N; ++row) {
+      const Real size = magnitude_l1(A[row * N + col]);
+      if (size > largest) {
+        largest = size;
+        pivot = row;
+      }
+    }
+    if (pivot != col) {
+      for (int k = 0; k < N; ++k) std::swap(A[col * N + k], A[pivot * N + k]);
+      for (int k = 0; k < M; ++k) std::swap(B[col * M + k], B[pivot * M + k]);
+    }
+    const Complex inverse = 1.0 / A[col * N + col];
+    for (int row = col + 1; row < N; ++row) {
+      const Complex factor = A[row * N + col] * inverse;
+      for (int k = col + 1; k < N; ++k) A[row * N + k] -= factor * A[col * N + k];
+      for (int k = 0; k < M; ++k) B[row * M + k] -= factor * B[col * M + k];
+    }
+  }
+  for (int col = N - 1; col >= 0; --col) {
+    const Complex inverse = 1.0 / A[col * N + col];
+    for (int k = 0; k < M; ++k) {
+      Complex value = B[col * M + k];
+      for (int j = col + 1; j < N; ++j) value -= A[col * N + j] * B[j * M + k];
+      B[col * M + k] = value * inverse;
+    }
+  }
 }
 
 /// @brief 2x2 systems by the explicit inverse: for order 2 the error bound is that of

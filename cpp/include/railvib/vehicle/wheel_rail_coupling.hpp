@@ -1,9 +1,10 @@
 #pragma once
 /// @file wheel_rail_coupling.hpp
 /// @brief The coupling matrices of a train for a unit roughness harmonic (paper Eq. 22) at
-/// many excitation frequencies (docs/model.md, 'Hertz contact and the wheel-rail forces');
-/// the caller solves them (python/railvib/vehicle/train_model.py batches
-/// the small dense solves in LAPACK, 2x faster than Eigen's LU for a 10-coach train's 40 x 40).
+/// many excitation frequencies (docs/model.md, 'Hertz contact and the wheel-rail forces'),
+/// and the reduced forces solved node by node from them (reduced_forces below; the caller,
+/// python/railvib/vehicle/train_model.py, batches the dense solves of long trains in LAPACK
+/// instead, faster than this elimination for the 40 x 40 of a 10-coach train).
 ///
 /// A roughness harmonic exp(i beta x) at Omega = c beta reaches axle l (at x = a_l + c t) with
 /// the phase e_l^* = exp(i beta a_l). With C = Sigma_T + Sigma_R + diag(1/k_H) (train
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "railvib/detail/lagrange_interpolation.hpp"
+#include "railvib/detail/small_linear_solve.hpp"
 #include "railvib/types.hpp"
 
 namespace railvib::vehicle {
@@ -102,6 +104,19 @@ void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real
     C(l, l) += train.contact_compliance[l];
     e(l) = std::polar(1.0, -omega[i] * train.positions[l] / speed);
   }
+}
+
+/// @brief The reduced forces Q = -e o C^-1 conj(e) (M) at node i: C and e assembled by
+/// coupling_matrix into the scratch C (M x M, row-major) and e (M), the system solved in
+/// place (partial pivoting). Q: M values.
+inline void reduced_forces(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t i, Real speed,
+                           Complex* C, Complex* e, Complex* Q) {
+  using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const std::size_t M = train.axles();
+  coupling_matrix(train, rail, omega, i, speed, Eigen::Map<RowMajor>(C, M, M), Eigen::Map<Eigen::VectorXcd>(e, M));
+  for (std::size_t l = 0; l < M; ++l) Q[l] = std::conj(e[l]);
+  railvib::detail::solve_in_place(C, Q, static_cast<int>(M), 1);
+  for (std::size_t l = 0; l < M; ++l) Q[l] *= -e[l];
 }
 
 }  // namespace railvib::vehicle
