@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include <vector>
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -114,12 +116,12 @@ void register_strip_load(py::module_& m) {
             std::size_t* p = panels.mutable_data();
             bool* c = converged.mutable_data();
             railvib::bindings::interruptible([&] {
+              std::vector<StripLoadReport> reports(nb);
+              s.evaluate_many(b, nb, y, ny, h, reports.data());
               for (std::size_t i = 0; i < nb; ++i) {
-                railvib::check_interrupt();
-                const StripLoadReport r = s.evaluate(b[i], y, ny, h + i * ny);
-                e[i] = r.error;
-                p[i] = r.panels;
-                c[i] = r.converged;
+                e[i] = reports[i].error;
+                p[i] = reports[i].panels;
+                c[i] = reports[i].converged;
               }
             });
             return py::make_tuple(H, error, panels, converged);

@@ -152,6 +152,9 @@ class ComplianceTable {
   /// kappa_T [rad/m]: beyond it G = tail_constant() / kappa.
   Real end() const { return edges_.back(); }
   Complex tail_constant() const { return tail_constant_; }
+  /// kappa [rad/m] above which G has no pole, branch point or other fast feature: where the
+  /// ratio-2 panels begin (1.25 omega / min c_R; 0.01 / h_max for the static ground).
+  Real dense_end() const { return dense_end_; }
   /// Estimated relative deviation of G from C / kappa beyond end().
   Real tail_relative_error() const { return tail_error_; }
   /// Largest measured relative error of a panel (error bound / max |F| on it).
@@ -256,12 +259,14 @@ class ComplianceTable {
         s.push_back(omega_ / ground_->halfspace()->shear_wave_speed());
       }
       start = k_hi;
+      dense_end_ = k_hi;
       kappa_end_ = std::max(1e4 * k_hi, h_min < std::numeric_limits<Real>::infinity() ? 1e3 / h_min : 0.0);
     } else {
       // Static: structure only on the scale 1/h of the layers (none for a bare half-space,
       // where kappa G is constant).
       start = h_max > 0.0 ? 0.01 / h_max : 1.0;
       kappa_end_ = h_max > 0.0 ? 1e3 / h_min : 2.0;
+      dense_end_ = start;
     }
     for (Real k = start; k < kappa_end_; k *= 2.0) s.push_back(k);
     s.push_back(kappa_end_);
@@ -340,7 +345,7 @@ class ComplianceTable {
   const LayeredGround* ground_;
   Real omega_, tolerance_;
   bool scaled_ = false;
-  Real kappa_end_ = 0.0;
+  Real kappa_end_ = 0.0, dense_end_ = 0.0;
   std::size_t max_panels_ = 0;
   std::vector<Real> edges_;
   std::vector<std::array<Complex, degree + 1>> coefficients_;

@@ -76,12 +76,16 @@ class LayeredGroundUnderTrack final : public GroundUnderTrack {
       while (stop < n && std::abs(omega[order[stop]]) == w) ++stop;
       check_interrupt();  // a group costs one kappa-table (a few ms) and its strip integrals
       const StripLoadIntegrals integrals(ground_, w, half_width_, tolerance_);
+      // the group's wavenumbers in one batch (a large one shares the integral's tail)
+      std::vector<Real> b(stop - start);
+      std::vector<Complex> h(stop - start);
+      std::vector<StripLoadReport> reports(stop - start);
+      for (std::size_t k = start; k < stop; ++k) b[k - start] = beta[order[k]];
+      integrals.evaluate_many(b.data(), b.size(), &y, 1, h.data(), reports.data());
       for (std::size_t k = start; k < stop; ++k) {
         const std::size_t i = order[k];
-        Complex h;
-        const StripLoadReport report = integrals.evaluate(beta[i], &y, 1, &h);
-        out[i] = omega[i] < 0.0 ? std::conj(h) : h;
-        if (error) error[i] = report.error;
+        out[i] = omega[i] < 0.0 ? std::conj(h[k - start]) : h[k - start];
+        if (error) error[i] = reports[k - start].error;
       }
       start = stop;
     }

@@ -36,6 +36,12 @@
 /// positive and decreasing, so |int_Gamma^inf r sin(lambda .)| <= min(int r, 2 r(Gamma) / lambda),
 /// for lambda = b + y and |b - y| and the worst offset (int r <= 1 / (2 b Gamma)).
 ///
+/// Many wavenumbers of one frequency (evaluate_many: a prediction's nodes, a group of the
+/// exact ground) share what lies beyond Gamma_0 = 3 max(max |beta|, k_d), k_d the end of the
+/// table's dense panels: there G(sqrt(beta^2 + gamma^2)) is analytic in u = beta^2 far beyond
+/// the batch's range of u, so that part is integrated at 12 Chebyshev nodes in u (and one
+/// check point) and interpolated; each wavenumber integrates [0, Gamma_0] only.
+///
 /// Error control. The error of a panel is estimated from its last two Legendre
 /// coefficients: |int (a - p) w| <= 2h max|a - p| ~ 2h (|c_15| + |c_14|) for any |w| <= 1
 /// (h the half-length), whatever y; form 2 counts twice (two sines). For smooth amplitudes
@@ -283,26 +289,64 @@ class StripLoadIntegrals {
     }
     if (n_offsets == 0) return report;
     Work work;
-    work.beta = beta;
-    work.y = y;
-    work.y_max = *std::max_element(y.begin(), y.end());
-    work.panels.reserve(64);
-    work.contributions.reserve(64 * n_offsets);
-    initial_panels_(work);
-    refine_(work, report);
-    // Exact sums of the final panels (the running sums only steered the refinement).
-    std::vector<Complex> total(n_offsets, Complex(0.0));
-    Real quadrature = work.tail_bound, table_part = 0.0;
-    for (std::size_t p = 0; p < work.panels.size(); ++p) {
-      quadrature += work.panels[p].error;
-      table_part += work.panels[p].table_error;
-      for (std::size_t j = 0; j < n_offsets; ++j) total[j] += work.contributions[p * n_offsets + j];
-    }
-    const bool conjugate = omega_ < 0.0;
-    for (std::size_t j = 0; j < n_offsets; ++j) H[j] = conjugate ? std::conj(total[j]) : total[j];
-    report.error = quadrature + table_part;
-    report.panels = work.panels.size();
+    report = integrate_(work, beta, y, Tail{});
+    finish_(work, H);
+    report.error = work.error;
     return report;
+  }
+
+  /// Batches from this size on share the integral beyond Gamma_0 (evaluate_many).
+  static constexpr std::size_t shared_tail_batch = 32;
+  /// Chebyshev nodes in u = beta^2 of the shared tail.
+  static constexpr int tail_nodes = 12;
+
+  /// @brief H(beta[i], offsets[j], omega) into H[i * n_offsets + j] for nb wavenumbers, with
+  /// reports[i] (if not null); as evaluate() for each, but batches of shared_tail_batch or more
+  /// share the part of the integral beyond
+  ///   Gamma_0 = 3 max(max |beta|, k_d),
+  /// k_d the table's dense_end() (every pole and branch point of G lies below it). There
+  /// kappa^2 = u + gamma^2 with u = beta^2 keeps G(kappa) away from its singularities, which
+  /// sit at u = kappa_p^2 - gamma^2, beyond -8 max(u) for gamma >= Gamma_0: the tail
+  ///   T(u, y) = (1/pi) int_Gamma_0^inf G(sqrt(u + gamma^2)) sinc(gamma b) cos(gamma y) d gamma
+  /// is analytic in u on an ellipse about [0, max u] of parameter rho >= 17 + sqrt(17^2 - 1)
+  /// ~ 34, and the 12-point Chebyshev interpolant in u misses it by ~34^-12 relative. T is
+  /// integrated as evaluate() does (tolerance on |T| itself) at the 12 nodes and at one check
+  /// point; the miss there, with the nodes' own bounds, is the shared part of every bound. Each
+  /// wavenumber then integrates [0, Gamma_0] only, to tolerance against |head + T|, the
+  /// shared error counted in its floor: the ratio-2 panels of the table beyond Gamma_0 (about
+  /// a third of a wavenumber's panels in a prediction) are integrated 13 times instead of nb.
+  void evaluate_many(const Real* beta, std::size_t nb, const Real* offsets, std::size_t n_offsets, Complex* H,
+                     StripLoadReport* reports = nullptr) const {
+    std::vector<Real> y(n_offsets);
+    for (std::size_t j = 0; j < n_offsets; ++j) y[j] = std::abs(checked_(offsets[j], "y [m]"));
+    Real largest = 0.0;
+    for (std::size_t i = 0; i < nb; ++i) largest = std::max(largest, std::abs(checked_(beta[i], "beta [rad/m]")));
+    if (nb < shared_tail_batch || n_offsets == 0) {
+      for (std::size_t i = 0; i < nb; ++i) {
+        check_interrupt();  // one strip integral per wavenumber
+        const StripLoadReport r = evaluate(beta[i], offsets, n_offsets, H + i * n_offsets);
+        if (reports) reports[i] = r;
+      }
+      return;
+    }
+    const Tail tail = shared_tail_(largest, y);
+    Work work;
+    for (std::size_t i = 0; i < nb; ++i) {
+      check_interrupt();
+      const Real b = std::abs(beta[i]);
+      StripLoadReport r;
+      if (is_singular(b)) {
+        for (std::size_t j = 0; j < n_offsets; ++j)
+          H[i * n_offsets + j] = Complex(std::numeric_limits<Real>::infinity(), 0.0);
+      } else {
+        Tail here = tail;
+        here.values = tail.at(b * b, n_offsets);
+        r = integrate_(work, b, y, here);
+        finish_(work, H + i * n_offsets, &here.values);
+        r.error = work.error;
+      }
+      if (reports) reports[i] = r;
+    }
   }
 
   /// @brief k_G(beta, omega) = 1 / H(beta, 0, omega) [N/m^2]; 0 at the singular point.
@@ -326,6 +370,7 @@ class StripLoadIntegrals {
     bool sinc_form;         // form 1 (a = G sinc, cos weight) or form 2 (a = G / (2 b gamma), sines)
     Real error = 0.0, table_error = 0.0, magnitude = 0.0;
   };
+  struct Tail;
   struct Work {
     Real beta = 0.0;
     std::vector<Real> y;
@@ -333,10 +378,115 @@ class StripLoadIntegrals {
     std::vector<Complex> contributions;  // panels.size() x y.size()
     Real tail_start = 0.0, tail_bound = 0.0;
     Real y_max = 0.0;
+    Real lower = 0.0, upper = std::numeric_limits<Real>::infinity();  // the gamma range integrated
+    const Tail* shared = nullptr;  // the shared tail beyond upper, if any
+    Real error = 0.0, magnitude = 0.0;  // of the final panels (finish_)
     // scratch of add_panel_ (kept between panels: no allocation per panel)
     std::vector<Real> x, sine, cosine, j;
     std::vector<std::size_t> lanes;
   };
+
+  // The part of the integral beyond `start` when it is shared (evaluate_many): its values at
+  // the current wavenumber (n_offsets), its error bound and the magnitude of its integrand;
+  // the Chebyshev data it is interpolated from in u = beta^2. start = 0: none (evaluate()).
+  struct Tail {
+    Real start = 0.0, error = 0.0, magnitude = 0.0;
+    std::vector<Complex> values;
+    Real u_max = 0.0;
+    std::vector<Real> nodes;        // u_k
+    std::vector<Complex> samples;   // T(u_k, y_j) at k * n_offsets + j
+    std::vector<Complex> at(Real u, std::size_t ny) const {
+      // barycentric formula for the Chebyshev points of the first kind, weights
+      // (-1)^k sin((2k + 1) pi / 2n)
+      std::vector<Complex> out(ny, Complex(0.0));
+      const int n = static_cast<int>(nodes.size());
+      Real denominator = 0.0;
+      for (int k = 0; k < n; ++k) {
+        const Real d = u - nodes[k];
+        const Real wk = ((k % 2) ? -1.0 : 1.0) * std::sin((2 * k + 1) * pi / (2 * n));
+        if (d == 0.0) {
+          for (std::size_t j = 0; j < ny; ++j) out[j] = samples[k * ny + j];
+          return out;
+        }
+        const Real q = wk / d;
+        denominator += q;
+        for (std::size_t j = 0; j < ny; ++j) out[j] += q * samples[k * ny + j];
+      }
+      for (std::size_t j = 0; j < ny; ++j) out[j] /= denominator;
+      return out;
+    }
+  };
+
+  // T(u, y) at the Chebyshev nodes of [0, u_max] and its check against one more point.
+  Tail shared_tail_(Real beta_max, const std::vector<Real>& y) const {
+    Tail tail;
+    const std::size_t ny = y.size();
+    tail.start = 3.0 * std::max(beta_max, table_.dense_end());
+    tail.u_max = beta_max * beta_max;
+    Work work;
+    const auto tail_at = [&](Real u, Complex* out) {
+      integrate_(work, std::sqrt(u), y, Tail{}, tail.start);
+      finish_(work, out, nullptr, false);
+      tail.error = std::max(tail.error, work.error);
+      tail.magnitude = std::max(tail.magnitude, work.magnitude);
+    };
+    tail.nodes.resize(tail_nodes);
+    tail.samples.resize(tail_nodes * ny);
+    for (int k = 0; k < tail_nodes; ++k) {
+      tail.nodes[k] = 0.5 * tail.u_max * (1.0 + std::cos((2 * k + 1) * pi / (2 * tail_nodes)));
+      tail_at(tail.nodes[k], &tail.samples[k * ny]);
+    }
+    // the check point: midway (in the angle) between the two nodes nearest 1/3 of the range
+    const Real u_check = 0.5 * tail.u_max * (1.0 + std::cos(4.5 * pi / tail_nodes));
+    std::vector<Complex> exact(ny);
+    tail_at(u_check, exact.data());
+    const std::vector<Complex> interpolated = tail.at(u_check, ny);
+    Real miss = 0.0;
+    for (std::size_t j = 0; j < ny; ++j) miss = std::max(miss, std::abs(interpolated[j] - exact[j]));
+    tail.error += miss;
+    return tail;
+  }
+
+  // One wavenumber over gamma in [lower, upper] (upper: the shared tail's start, or infinity
+  // when tail.start = 0 and `lower` is 0 or the start of a tail being tabulated): panels,
+  // refinement; the contributions stay in `work` (finish_ sums them).
+  StripLoadReport integrate_(Work& w, Real beta, const std::vector<Real>& y, const Tail& tail,
+                             Real lower = 0.0) const {
+    w.beta = beta;
+    w.y = y;
+    w.y_max = *std::max_element(y.begin(), y.end());
+    w.panels.clear();
+    w.contributions.clear();
+    w.lower = lower;
+    w.upper = tail.start > 0.0 ? tail.start : std::numeric_limits<Real>::infinity();
+    w.shared = tail.start > 0.0 ? &tail : nullptr;
+    StripLoadReport report;
+    initial_panels_(w);
+    refine_(w, report);
+    report.panels = w.panels.size();
+    return report;
+  }
+
+  // H = the exact sum of the final panels (the running sums only steered the refinement) plus
+  // the shared tail's values if any; the bound of the report completed in w.
+  // (conjugate = false: as integrated, for a tail's samples, conjugated with the rest later)
+  void finish_(Work& w, Complex* H, const std::vector<Complex>* tail = nullptr, bool conjugate = true) const {
+    const std::size_t ny = w.y.size();
+    std::vector<Complex> total(ny, Complex(0.0));
+    Real quadrature = w.tail_bound, table_part = 0.0, magnitude = 0.0;
+    for (std::size_t p = 0; p < w.panels.size(); ++p) {
+      quadrature += w.panels[p].error;
+      table_part += w.panels[p].table_error;
+      magnitude += w.panels[p].magnitude;
+      for (std::size_t j = 0; j < ny; ++j) total[j] += w.contributions[p * ny + j];
+    }
+    if (tail)
+      for (std::size_t j = 0; j < ny; ++j) total[j] += (*tail)[j];
+    conjugate = conjugate && omega_ < 0.0;
+    for (std::size_t j = 0; j < ny; ++j) H[j] = conjugate ? std::conj(total[j]) : total[j];
+    w.error = quadrature + table_part + (w.shared ? w.shared->error : 0.0);
+    w.magnitude = magnitude;
+  }
 
   static Real checked_(Real value, const char* name) {
     if (!std::isfinite(value)) throw std::invalid_argument(std::string(name) + " must be finite, got " + std::to_string(value));
@@ -380,8 +530,12 @@ class StripLoadIntegrals {
     if (beta > 0.0)
       for (Real g = beta; g < std::min(first_mapped, end); g *= 2.0) s.push_back(g);
     s.push_back(end);
+    if (std::isfinite(w.upper)) {  // a head before a shared tail: up to its start
+      s.erase(std::remove_if(s.begin(), s.end(), [&](Real g) { return g >= w.upper; }), s.end());
+      s.push_back(w.upper);
+    }
     std::sort(s.begin(), s.end());
-    std::vector<Real> edges{0.0};
+    std::vector<Real> edges{w.lower};
     for (Real g : s) {
       if (g <= edges.back() * (1.0 + 1e-13)) continue;
       // End ratio at most 2 away from 0 (the amplitude varies on the scale of gamma there).
@@ -390,7 +544,7 @@ class StripLoadIntegrals {
     }
     for (std::size_t i = 0; i + 1 < edges.size(); ++i) add_panel_(w, make_panel_(w, edges[i], edges[i + 1]));
     w.tail_start = edges.back();
-    w.tail_bound = tail_bound_(w, w.tail_start);
+    w.tail_bound = std::isfinite(w.upper) ? 0.0 : tail_bound_(w, w.tail_start);
   }
 
   // Bound on what lies beyond gamma (in the far-field region, a = C r(gamma) sin(lambda gamma)
@@ -551,17 +705,24 @@ class StripLoadIntegrals {
       magnitude += sign * w.panels[p].magnitude;
       for (std::size_t q = 0; q < ny; ++q) H[q] += sign * w.contributions[p * ny + q];
     };
+    // A head before a shared tail: H counts the tail's values, and the tail's error (which no
+    // refinement here can improve on) and magnitude join the table's in the floor.
+    const Tail* shared = w.shared;
+    const bool bounded = std::isfinite(w.upper);
     for (;;) {
       check_interrupt();  // up to max_panels refinements; each a few G evaluations
       Real smallest = std::numeric_limits<Real>::infinity();
-      for (const Complex& v : H) smallest = std::min(smallest, std::abs(v));
-      const Real target = std::max({tolerance_ * smallest, table_part, floor_ * magnitude});
+      for (std::size_t q = 0; q < ny; ++q)
+        smallest = std::min(smallest, std::abs(shared ? H[q] + shared->values[q] : H[q]));
+      const Real target = std::max({tolerance_ * smallest, table_part + (shared ? shared->error : 0.0),
+                                    floor_ * (magnitude + (shared ? shared->magnitude : 0.0))});
       if (quadrature + w.tail_bound <= target) return;
       if (w.panels.size() >= max_panels) {
         report.converged = false;
         return;
       }
-      if (worst.empty() || w.tail_bound >= worst.top().first) {
+      if (bounded && worst.empty()) return;  // nothing to integrate below the shared tail
+      if (!bounded && (worst.empty() || w.tail_bound >= worst.top().first)) {
         const Real lo = w.tail_start;
         w.tail_start = 2.0 * lo;
         w.tail_bound = tail_bound_(w, w.tail_start);
