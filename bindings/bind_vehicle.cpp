@@ -91,9 +91,10 @@ void register_vehicle(py::module_& m) {
         {
           py::gil_scoped_release release;
           using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+          std::vector<Complex> scratch;
           for (std::size_t i = 0; i < n; ++i)
             railvib::vehicle::coupling_matrix(k.train, k.rail, w, i, speed, Eigen::Map<RowMajor>(c_out + i * M * M, M, M),
-                                              Eigen::Map<Eigen::VectorXcd>(e_out + i * M, M));
+                                              Eigen::Map<Eigen::VectorXcd>(e_out + i * M, M), &scratch);
         }
         return py::make_tuple(C, e);
       },
@@ -114,9 +115,9 @@ void register_vehicle(py::module_& m) {
         const Real* w = omega.data();
         {
           py::gil_scoped_release release;
-          std::vector<Complex> C(M * M), e(M);
+          std::vector<Complex> C(M * M), e(M), scratch;
           for (std::size_t i = 0; i < n; ++i)
-            railvib::vehicle::reduced_forces(k.train, k.rail, w, i, speed, C.data(), e.data(), q_out + i * M);
+            railvib::vehicle::reduced_forces(k.train, k.rail, w, i, speed, C.data(), e.data(), q_out + i * M, &scratch);
         }
         return Q;
       },

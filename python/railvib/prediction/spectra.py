@@ -471,8 +471,8 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         psd = roughness.two_sided_psd(big_omega / (TWO_PI * c))
         w = weight * psd / (TWO_PI * c ** 2)                                  # dn = d beta*/2pi
         amp = np.abs(U[:-1]) ** 2 * w[:, None]                                # (n_nodes, n_y)
-        for iy in range(y.size):                                              # D_lm, by BLAS
-            D[i, iy] = (Q * amp[:, iy, None]).T @ np.conj(Q)
+        # D_lm of every receiver in one batched product (BLAS)
+        D[i] = np.matmul((Q[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(Q))
         t_sum += time.perf_counter() - t0
     timing.update(ground=t_ground, forces=t_force, quadrature=t_sum)
 
@@ -502,15 +502,23 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         # band), which a log cannot follow and a smooth complex U can
         u = _interpolated(first, weights, u_qs[:, iy])
         quasi[iy] = np.abs(u) ** 2 * phase_qs
-        # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
-        # interpolated, the phases exact; per stencil, by matrix products
-        for k in np.unique(first):
-            at = np.flatnonzero(first == k)
-            pk, wk = phases[at], weights[at]
-            q = np.einsum("fa,al->fl", wk, coherent[k:k + wk.shape[1], iy])
-            forms = np.stack([np.real(np.sum((pk @ rest[k + a, iy]) * np.conj(pk), axis=1))
-                              for a in range(wk.shape[1])], axis=1)
-            dynamic[iy, at] = np.abs(np.sum(q * pk, axis=1)) ** 2 + np.sum(wk * forms, axis=1)
+    # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
+    # interpolated, the phases exact; per stencil, by matrix products. The quadratic form as
+    # phi^T R conj(phi) = Re sum_d r_d exp(i 2 pi f d / c), r_d the sum of R_lm over the pairs
+    # at axle distance d = a_l - a_m: one term per distinct distance (13 for a Mk 3, about
+    # 250 for 10 coaches, where the pairs are 16 and 1600)
+    distance, pair = np.unique((positions[:, None] - positions[None, :]).ravel(), return_inverse=True)
+    order = np.argsort(pair.ravel(), kind="stable")
+    starts = np.flatnonzero(np.r_[True, np.diff(pair.ravel()[order]) != 0])
+    rest_d = np.add.reduceat(rest.reshape(rest.shape[:2] + (-1,))[..., order], starts, axis=-1)  # (n_c, n_y, n_d)
+    for k in np.unique(first):
+        at = np.flatnonzero(first == k)
+        pk, wk = phases[at], weights[at]
+        p = wk.shape[1]
+        pd = np.exp(1j * TWO_PI * fine[at, None] * distance[None, :] / c)          # (n_at, n_d)
+        forms = np.real(pd @ rest_d[k:k + p].reshape(p * y.size, -1).T).reshape(at.size, p, y.size)
+        q = np.einsum("fa,ayl->fyl", wk, coherent[k:k + p])
+        dynamic[:, at] = (np.abs(np.einsum("fyl,fl->yf", q, pk)) ** 2 + np.einsum("fa,fay->yf", wk, forms))
     timing["array_factor"] = time.perf_counter() - t0
     return fine, dynamic.clip(min=0.0), quasi, timing
 

@@ -332,7 +332,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     // Independent work (the exact ground is const and thread-safe): one thread per core,
     // each taking the next item (items differ in cost: the rows' kappa-tables grow with
     // omega). Every item checks the caller's interrupt first, so a stop ends the build within
-    // one item per thread (a block: 16 strip integrals, ~10-50 ms); the workers inherit the
+    // one item per thread (a group of one row's blocks; each strip integral checks too); the workers inherit the
     // caller's Interrupt, and the first exception (Interrupted among them) is rethrown here
     // once all have stopped. Nothing is published before every block is built, so an
     // interrupted build leaves the table as it was (plus kappa-tables of rows, kept anyway).
@@ -365,17 +365,44 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     in_parallel(new_rows.size(), [&](std::size_t r) {
       integrals_[new_rows[r]] = std::make_unique<StripLoadIntegrals>(exact_->integrals(omegas_[new_rows[r]]));
     });
+    // The work in groups of one row's missing blocks (missing is sorted: rows, then slowness)
+    // whose wavenumbers share a tail of the strip integrals (StripLoadIntegrals::evaluate_many):
+    // all those below the row's dense_end() together, above it those within a factor 2.
     std::vector<std::vector<Complex>> built(missing.size());
+    std::vector<std::pair<std::size_t, std::size_t>> groups;  // [first, last) in missing
+    for (std::size_t q = 0; q < missing.size();) {
+      const std::size_t j = missing[q] / blocks_per_row_;
+      const Real k_d = integrals_[j]->table().dense_end();
+      const Real low = slowness_[(missing[q] % blocks_per_row_) * block] * omegas_[j];
+      std::size_t r = q + 1;
+      while (r < missing.size() && missing[r] / blocks_per_row_ == j) {
+        const std::size_t last = std::min(((missing[r] % blocks_per_row_) + 1) * block, slowness_.size());
+        const Real high = slowness_[last - 1] * omegas_[j];
+        if (high > std::max(k_d, 2.0 * low)) break;
+        ++r;
+      }
+      groups.emplace_back(q, r);
+      q = r;
+    }
     count_work(WorkUnit::table_blocks, missing.size(), 0);
-    in_parallel(missing.size(), [&](std::size_t q) {
-      const std::size_t j = missing[q] / blocks_per_row_, first = (missing[q] % blocks_per_row_) * block;
-      const std::size_t last = std::min(first + block, slowness_.size());
-      const StripLoadIntegrals& integrals = *integrals_[j];
-      built[q].resize(last - first);
+    in_parallel(groups.size(), [&](std::size_t g) {
+      const auto [from, to] = groups[g];
+      const std::size_t j = missing[from] / blocks_per_row_;
+      std::vector<Real> beta;
+      for (std::size_t q = from; q < to; ++q) {
+        const std::size_t first = (missing[q] % blocks_per_row_) * block, last = std::min(first + block, slowness_.size());
+        for (std::size_t m = first; m < last; ++m) beta.push_back(slowness_[m] * omegas_[j]);
+      }
+      std::vector<Complex> h(beta.size());
       const Real centre = 0.0;
-      for (std::size_t m = first; m < last; ++m)
-        integrals.evaluate(slowness_[m] * omegas_[j], &centre, 1, &built[q][m - first]);
-      count_work(WorkUnit::table_blocks, 0, 1);
+      integrals_[j]->evaluate_many(beta.data(), beta.size(), &centre, 1, h.data());
+      std::size_t at = 0;
+      for (std::size_t q = from; q < to; ++q) {
+        const std::size_t first = (missing[q] % blocks_per_row_) * block, last = std::min(first + block, slowness_.size());
+        built[q].assign(h.begin() + at, h.begin() + at + (last - first));
+        at += last - first;
+      }
+      count_work(WorkUnit::table_blocks, 0, to - from);
     });
     for (std::size_t q = 0; q < missing.size(); ++q) {
       blocks_[missing[q]] = std::move(built[q]);

@@ -78,9 +78,11 @@ inline std::size_t interpolation_weights(const std::vector<Real>& grid, Real x, 
 
 /// @brief C = Sigma_T + Sigma_R + diag(1/k_H) (M x M) and e (M) at node i of omega [rad/s]
 /// (finite, non-zero), speed c > 0 [m/s].
+/// The rail receptances are interpolated once per distinct distance (into `scratch`, which
+/// the caller may keep between nodes), then spread over the M x M pairs.
 template <class Matrix, class Vector>
 void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t i, Real speed,
-                     Matrix&& C, Vector&& e) {
+                     Matrix&& C, Vector&& e, std::vector<Complex>* scratch = nullptr) {
   const std::size_t M = train.axles();
   if (!(std::isfinite(omega[i]) && omega[i] != 0.0))
     throw std::invalid_argument("excitation frequencies must be finite and non-zero");
@@ -88,13 +90,17 @@ void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real
   std::size_t count = 0;
   const std::size_t row = interpolation_weights(rail.log_frequency, std::log(std::abs(omega[i]) / (2.0 * pi)), weight, count);
   const bool negative = omega[i] < 0.0;
+  std::vector<Complex> local;
+  std::vector<Complex>& at = scratch ? *scratch : local;
+  at.assign(rail.distances, Complex(0.0));
+  for (std::size_t a = 0; a < count; ++a) {
+    const Complex* values = rail.values + (row + a) * rail.distances;
+    for (std::size_t d = 0; d < rail.distances; ++d) at[d] += weight[a] * values[d];
+  }
+  if (negative)
+    for (Complex& w : at) w = std::conj(w);
   for (std::size_t l = 0; l < M; ++l)
-    for (std::size_t k = 0; k < M; ++k) {
-      const std::size_t d = train.distance_index[l * M + k];
-      Complex w = 0.0;
-      for (std::size_t a = 0; a < count; ++a) w += weight[a] * rail.values[(row + a) * rail.distances + d];
-      C(l, k) = negative ? std::conj(w) : w;
-    }
+    for (std::size_t k = 0; k < M; ++k) C(l, k) = at[train.distance_index[l * M + k]];
   for (const auto& b : train.blocks) {
     const Complex* block = b.receptance + i * b.size * b.size;
     for (std::size_t l = 0; l < b.size; ++l)
@@ -110,10 +116,11 @@ void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real
 /// coupling_matrix into the scratch C (M x M, row-major) and e (M), the system solved in
 /// place (partial pivoting). Q: M values.
 inline void reduced_forces(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t i, Real speed,
-                           Complex* C, Complex* e, Complex* Q) {
+                           Complex* C, Complex* e, Complex* Q, std::vector<Complex>* scratch = nullptr) {
   using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const std::size_t M = train.axles();
-  coupling_matrix(train, rail, omega, i, speed, Eigen::Map<RowMajor>(C, M, M), Eigen::Map<Eigen::VectorXcd>(e, M));
+  coupling_matrix(train, rail, omega, i, speed, Eigen::Map<RowMajor>(C, M, M), Eigen::Map<Eigen::VectorXcd>(e, M),
+                  scratch);
   for (std::size_t l = 0; l < M; ++l) Q[l] = std::conj(e[l]);
   railvib::detail::solve_in_place(C, Q, static_cast<int>(M), 1);
   for (std::size_t l = 0; l < M; ++l) Q[l] *= -e[l];
