@@ -34,6 +34,7 @@ import sys
 CASE = r'''
 import json, os, sys, tempfile, time, warnings
 os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"  # one BLAS thread: one core
 what = sys.argv[1]
 cache = tempfile.mkdtemp(prefix="railvib-bench-")
 os.environ["RAILVIB_CACHE_DIR"] = cache

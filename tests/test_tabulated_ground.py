@@ -66,9 +66,14 @@ def test_table_symmetries_and_fallbacks(table):
     k = table.stiffness(beta=beta, omega=omega)
     # even in beta, conjugate in omega: exactly, the same table nodes are read
     assert k[1] == k[0] and k[2] == np.conj(k[0])
-    # outside the table (beta/omega below 1e-5 rad/m / 1 kHz, f > 1 kHz, f < 1e-4 Hz) the
-    # exact ground answers
-    assert np.array_equal(k[3:], exact.stiffness(beta=beta[3:], omega=omega[3:]))
+    # outside the table's frequencies (f > 1 kHz, f < 1e-4 Hz) the exact ground answers
+    assert np.array_equal(k[4:], exact.stiffness(beta=beta[4:], omega=omega[4:]))
+    # below its first slowness s_0 = 1e-5 rad/m / 1 kHz the table is read at s_0: H is even in
+    # beta, so H(beta) - H(0) ~ (beta / k)^2 <= (s_0 c_P)^2 ~ 1e-11; what is left is the
+    # table's interpolation between rows at its low end (1e-3, as for any pair there)
+    assert abs(k[3] / exact.stiffness(beta=beta[3:4], omega=omega[3:4])[0] - 1.0) <= 1e-3
+    zero = table.stiffness(beta=np.array([0.0, 1e-12]), omega=np.full(2, 2 * np.pi * 8.0))
+    assert zero[0] == zero[1] == k[3]
     # a batch of 16 pairs or more at one frequency (a stationary load) is exact: one
     # kappa-table serves them all
     same = np.full(16, 2 * np.pi * 16.0)

@@ -42,10 +42,14 @@
 /// kappa-table (one per omega_j, ~1-2 ms, as much as ~4 blocks) is kept until all its blocks
 /// exist, so that the lines' many small requests on one row pay for it once.
 ///
-/// What is not interpolated goes to the exact ground: s outside [s_0, s_M], |omega| < omega_min
-/// or > omega_max, and every batch whose pairs all share one omega (a stationary load, a
-/// fixed-point spectrum: the exact ground is then cheap). Off the centreline (y != 0) H is
-/// always exact.
+/// What is not interpolated goes to the exact ground: s > s_M, |omega| < omega_min or >
+/// omega_max, and every batch of 16 pairs or more that all share one omega (a stationary load,
+/// a fixed-point spectrum: the exact ground is then cheap). Off the centreline (y != 0) H is
+/// always exact. Below s_0 (beta = 0 among them: the probe every moving-load line makes at
+/// beta = 0, omega = Omega) H is read at s_0: H is even in beta, H(beta) = H(0) + O((beta /
+/// k)^2) with k >= omega / c_fast the smallest wavenumber of the ground, so the node at s_0
+/// stands for every smaller slowness to (s_0 c_fast)^2 (the caller puts s_0 = 1.6e-9 s/m:
+/// 1e-11 for c_fast up to 2 km/s); that pair otherwise cost a kappa-table (1-2 ms).
 ///
 /// Accuracy. The interpolation error is not bounded a priori; interpolation_error() measures
 /// it against the exact ground at probe points midway between nodes, and the tests assert it.
@@ -220,8 +224,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   bool tabulated(Real beta, Real omega) const {
     const Real w = std::abs(omega);
     if (!(w >= omega_min_ && w <= omega_max_)) return false;
-    const Real s = std::abs(beta) / w;
-    return s >= slowness_.front() && s <= slowness_.back();
+    return std::abs(beta) / w <= slowness_.back();  // below s_0: read at s_0 (file comment)
   }
 
 
@@ -243,7 +246,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     Stencil st;
     const Real log_w = std::log(std::abs(omega));
     const Real v = (log_w - log_omega_min_) / log_omega_ratio_;  // the row index, fractional
-    const Real log_s = std::log(std::abs(beta)) - log_w;
+    const Real log_s = std::max(std::log(std::abs(beta)) - log_w, log_slowness_.front());  // s >= s_0
     st.j0 = stencil_base(v, static_cast<int>(omegas_.size()));
     st.m0 = slowness_base(log_s);
     // rows at integer v: w_a = prod_{b != a} (v - j0 - b) / (a - b), denominators -6, 2, -2, 6
