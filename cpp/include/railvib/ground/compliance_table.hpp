@@ -54,6 +54,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -138,8 +139,11 @@ class ComplianceTable {
     if (!(tolerance >= 1e-13 && tolerance <= 1e-2))
       throw std::invalid_argument("table tolerance must be in [1e-13, 1e-2], got " + std::to_string(tolerance));
     scaled_ = ground.halfspace().has_value() && omega == 0.0;
+    // the ground at this omega once (its materials' moduli and wavenumbers), not per kappa
+    at_.emplace(ground.at_frequency(omega));
     build_(seeds_());
     measure_tail_();
+    at_.reset();
     ground_ = nullptr;  // needed only while building
   }
 
@@ -221,9 +225,9 @@ class ComplianceTable {
         const Material& m = *ground_->halfspace();
         return (1.0 - m.poisson_ratio) / m.shear_modulus();
       }
-      return kappa * ground_->surface_compliance(kappa, omega_);
+      return kappa * at_->surface_compliance(kappa);
     }
-    return ground_->surface_compliance(kappa, omega_);
+    return at_->surface_compliance(kappa);
   }
 
   std::vector<Real> seeds_() {
@@ -296,12 +300,13 @@ class ComplianceTable {
     Real scale = 0.0;
     for (int j = 0; j <= p; ++j) {
       values[j] = f_(j == p ? a : (j == 0 ? b : mid + half * rule.node[j]));
-      scale = std::max(scale, std::abs(values[j]));
+      scale = std::max(scale, std::norm(values[j]));  // squared magnitudes: no hypot per sample
     }
     for (int i = 0; i < p; ++i) {
       checks[i] = f_(mid + half * rule.midpoint[i]);
-      scale = std::max(scale, std::abs(checks[i]));
+      scale = std::max(scale, std::norm(checks[i]));
     }
+    scale = std::sqrt(scale);
     std::array<Complex, p + 1> c;
     for (int k = 0; k <= p; ++k) {
       Complex sum = 0.0;
@@ -309,7 +314,8 @@ class ComplianceTable {
       c[k] = sum;
     }
     Real miss = 0.0;
-    for (int i = 0; i < p; ++i) miss = std::max(miss, std::abs(detail::clenshaw(c, rule.midpoint[i]) - checks[i]));
+    for (int i = 0; i < p; ++i) miss = std::max(miss, std::norm(detail::clenshaw(c, rule.midpoint[i]) - checks[i]));
+    miss = std::sqrt(miss);
     const Real relative = scale > 0.0 ? miss / scale : 0.0;
     if (relative < 0.25 * reference) {
       reference = relative;
@@ -333,8 +339,8 @@ class ComplianceTable {
 
   void measure_tail_() {
     const Real kt = end();
-    const Complex c_end = kt * ground_->surface_compliance(kt, omega_);
-    const Complex c_half = 0.5 * kt * ground_->surface_compliance(0.5 * kt, omega_);
+    const Complex c_end = kt * at_->surface_compliance(kt);
+    const Complex c_half = 0.5 * kt * at_->surface_compliance(0.5 * kt);
     evaluations_ += 2;
     tail_constant_ = c_end;
     // The deviation falls like kappa^-2 (k_S^2 / kappa^2 terms): d(kappa_T/2) = 4 d(kappa_T),
@@ -343,6 +349,7 @@ class ComplianceTable {
   }
 
   const LayeredGround* ground_;
+  std::optional<LayeredGround::AtFrequency> at_;  // while building
   Real omega_, tolerance_;
   bool scaled_ = false;
   Real kappa_end_ = 0.0, dense_end_ = 0.0;

@@ -590,8 +590,11 @@ class StripLoadIntegrals {
     }
     Nodes factor, weight_bound;  // a = G * factor; |sinc(gamma b) cos(gamma y)| <= weight_bound
     if (p.sinc_form) {
-      const Nodes u = g * b;
-      factor = (u.abs() < 1e-4).select(1.0 - u * u / 6.0, u.sin() / u);
+      // sin(u)/u = sum_k (-u^2)^k / (2k+1)!, to k = 11 (u^24/25! < 1e-16 for |u| <= 2; form
+      // 1 panels have mid b < 1 and end ratio <= 2, so |u| < 2): no sine per node
+      const Nodes u2 = (g * b).square();
+      factor = Nodes::Constant(1.0);
+      for (int k = 11; k >= 1; --k) factor = 1.0 - u2 / Real((2 * k) * (2 * k + 1)) * factor;
       weight_bound = factor.abs();
     } else {
       factor = 1.0 / (2.0 * b * g);
@@ -606,7 +609,7 @@ class StripLoadIntegrals {
     for (int k = 0; k < n; ++k) c[k] = Complex(c2(k, 0), c2(k, 1));
 
     const Real forms = p.sinc_form ? 1.0 : 2.0;
-    p.error = forms / pi * 2.0 * h * (std::abs(c[n - 1]) + std::abs(c[n - 2]));
+    p.error = forms / pi * 2.0 * h * (std::sqrt(std::norm(c[n - 1])) + std::sqrt(std::norm(c[n - 2])));
     p.magnitude = forms / pi * h * (weight * amplitude.rowwise().norm().array()).sum();
     p.table_error = h / pi * (weight * error_G * weight_bound).sum();
 
@@ -713,7 +716,8 @@ class StripLoadIntegrals {
       check_interrupt();  // up to max_panels refinements; each a few G evaluations
       Real smallest = std::numeric_limits<Real>::infinity();
       for (std::size_t q = 0; q < ny; ++q)
-        smallest = std::min(smallest, std::abs(shared ? H[q] + shared->values[q] : H[q]));
+        smallest = std::min(smallest, std::norm(shared ? H[q] + shared->values[q] : H[q]));
+      smallest = std::sqrt(smallest);
       const Real target = std::max({tolerance_ * smallest, table_part + (shared ? shared->error : 0.0),
                                     floor_ * (magnitude + (shared ? shared->magnitude : 0.0))});
       if (quadrature + w.tail_bound <= target) return;
