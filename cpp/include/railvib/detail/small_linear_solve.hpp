@@ -56,7 +56,11 @@ Eigen::Matrix<Complex, N, M> solve(Eigen::Matrix<Complex, N, N> A, Eigen::Matrix
 /// destroyed and B (N x M, row-major) overwritten with X. For the many small systems of the
 /// wheel-rail forces and the vehicles' receptances (N ~ 4-20), where a batched LAPACK call
 /// pays more for its per-matrix overhead than for the arithmetic.
-inline void solve_in_place(Complex* A, Complex* B, int N, int M) {
+template <int FixedN = 0, int FixedM = 0>
+inline void solve_in_place_(Complex* A, Complex* B, int N_, int M_) {
+  // compile-time sizes where given (the loops unrolled: 1.7x for the 10 x 10 with 4
+  // right-hand sides of a bogie vehicle's receptance), else the run-time ones
+  const int N = FixedN ? FixedN : N_, M = FixedM ? FixedM : M_;
   for (int col = 0; col < N; ++col) {
     int pivot = col;
     Real largest = magnitude_l1(A[col * N + col]);
@@ -86,6 +90,12 @@ inline void solve_in_place(Complex* A, Complex* B, int N, int M) {
       B[col * M + k] = value * inverse;
     }
   }
+}
+
+inline void solve_in_place(Complex* A, Complex* B, int N, int M) {
+  if (N == 10 && M == 4) return solve_in_place_<10, 4>(A, B, N, M);  // a bogie vehicle's receptance
+  if (N == 4 && M == 1) return solve_in_place_<4, 1>(A, B, N, M);    // a coach's wheel-rail forces
+  solve_in_place_<>(A, B, N, M);
 }
 
 /// @brief 2x2 systems by the explicit inverse: for order 2 the error bound is that of

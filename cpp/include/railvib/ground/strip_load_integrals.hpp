@@ -39,7 +39,7 @@
 /// Many wavenumbers of one frequency (evaluate_many: a prediction's nodes, a group of the
 /// exact ground) share what lies beyond Gamma_0 = 3 max(max |beta|, k_d), k_d the end of the
 /// table's dense panels: there G(sqrt(beta^2 + gamma^2)) is analytic in u = beta^2 far beyond
-/// the batch's range of u, so that part is integrated at 12 Chebyshev nodes in u (and one
+/// the batch's range of u, so that part is integrated at 6 Chebyshev nodes in u (and one
 /// check point) and interpolated; each wavenumber integrates [0, Gamma_0] only.
 ///
 /// Error control. The error of a panel is estimated from its last two Legendre
@@ -296,9 +296,10 @@ class StripLoadIntegrals {
   }
 
   /// Batches from this size on share the integral beyond Gamma_0 (evaluate_many).
-  static constexpr std::size_t shared_tail_batch = 32;
-  /// Chebyshev nodes in u = beta^2 of the shared tail.
-  static constexpr int tail_nodes = 12;
+  static constexpr std::size_t shared_tail_batch = 12;
+  /// Chebyshev nodes in u = beta^2 of the shared tail (with one check point: 7 tail integrals
+  /// for the batch, so batches from 12 wavenumbers on gain).
+  static constexpr int tail_nodes = 6;
 
   /// @brief H(beta[i], offsets[j], omega) into H[i * n_offsets + j] for nb wavenumbers, with
   /// reports[i] (if not null); as evaluate() for each, but batches of shared_tail_batch or more
@@ -309,12 +310,12 @@ class StripLoadIntegrals {
   /// sit at u = kappa_p^2 - gamma^2, beyond -8 max(u) for gamma >= Gamma_0: the tail
   ///   T(u, y) = (1/pi) int_Gamma_0^inf G(sqrt(u + gamma^2)) sinc(gamma b) cos(gamma y) d gamma
   /// is analytic in u on an ellipse about [0, max u] of parameter rho >= 17 + sqrt(17^2 - 1)
-  /// ~ 34, and the 12-point Chebyshev interpolant in u misses it by ~34^-12 relative. T is
-  /// integrated as evaluate() does (tolerance on |T| itself) at the 12 nodes and at one check
+  /// ~ 34, and the 6-point Chebyshev interpolant in u misses it by ~34^-6 ~ 1e-9 relative. T is
+  /// integrated as evaluate() does (tolerance on |T| itself) at the 6 nodes and at one check
   /// point; the miss there, with the nodes' own bounds, is the shared part of every bound. Each
   /// wavenumber then integrates [0, Gamma_0] only, to tolerance against |head + T|, the
   /// shared error counted in its floor: the ratio-2 panels of the table beyond Gamma_0 (about
-  /// a third of a wavenumber's panels in a prediction) are integrated 13 times instead of nb.
+  /// a third of a wavenumber's panels in a prediction) are integrated 7 times instead of nb.
   void evaluate_many(const Real* beta, std::size_t nb, const Real* offsets, std::size_t n_offsets, Complex* H,
                      StripLoadReport* reports = nullptr) const {
     std::vector<Real> y(n_offsets);
@@ -329,20 +330,75 @@ class StripLoadIntegrals {
       }
       return;
     }
-    const Tail tail = shared_tail_(largest, y);
+    evaluate_with(tail_beyond(largest, offsets, n_offsets), beta, nb, offsets, n_offsets, H, reports);
+  }
+
+  /// @brief The part of the integral beyond `start` = Gamma_0, shared by the wavenumbers up
+  /// to beta_max at the offsets it was made for (tail_beyond): its error bound, the magnitude
+  /// of its integrand and the Chebyshev data it is interpolated from in u = beta^2.
+  /// start = 0: none.
+  struct Tail {
+    Real start = 0.0, error = 0.0, magnitude = 0.0, beta_max = 0.0;
+    std::vector<Real> offsets;      // |y| it was integrated for
+    Real u_max = 0.0;
+    std::vector<Real> nodes;        // u_k
+    std::vector<Real> weights;      // the barycentric weights (-1)^k sin((2k + 1) pi / 2n)
+    std::vector<Complex> samples;   // T(u_k, y_j) at k * n_offsets + j
+    std::vector<Complex> at(Real u, std::size_t ny) const {
+      // barycentric formula for the Chebyshev points of the first kind, weights
+      // (-1)^k sin((2k + 1) pi / 2n)
+      std::vector<Complex> out(ny, Complex(0.0));
+      const int n = static_cast<int>(nodes.size());
+      Real denominator = 0.0;
+      for (int k = 0; k < n; ++k) {
+        const Real d = u - nodes[k];
+        const Real wk = weights[k];
+        if (d == 0.0) {
+          for (std::size_t j = 0; j < ny; ++j) out[j] = samples[k * ny + j];
+          return out;
+        }
+        const Real q = wk / d;
+        denominator += q;
+        for (std::size_t j = 0; j < ny; ++j) out[j] += q * samples[k * ny + j];
+      }
+      for (std::size_t j = 0; j < ny; ++j) out[j] /= denominator;
+      return out;
+    }
+  };
+
+
+  /// @brief The tail beyond Gamma_0 = 3 max(beta_max, k_d) for wavenumbers |beta| <=
+  /// beta_max at these offsets (evaluate_many's; a caller that evaluates one frequency in
+  /// several batches, as the k_G table's rows, keeps it for them all: the values do not then
+  /// depend on how the batches fell).
+  Tail tail_beyond(Real beta_max, const Real* offsets, std::size_t n_offsets) const {
+    std::vector<Real> y(n_offsets);
+    for (std::size_t j = 0; j < n_offsets; ++j) y[j] = std::abs(checked_(offsets[j], "y [m]"));
+    if (!(beta_max >= 0.0) || !std::isfinite(beta_max)) throw std::invalid_argument("beta_max [rad/m] must be finite and >= 0");
+    return shared_tail_(beta_max, y);
+  }
+
+  /// @brief As evaluate_many, with a tail made by tail_beyond() for these offsets and for
+  /// wavenumbers up to at least max |beta|.
+  /// @throws std::invalid_argument if the tail does not cover them
+  void evaluate_with(const Tail& tail, const Real* beta, std::size_t nb, const Real* offsets, std::size_t n_offsets,
+                     Complex* H, StripLoadReport* reports = nullptr) const {
+    std::vector<Real> y(n_offsets);
+    for (std::size_t j = 0; j < n_offsets; ++j) y[j] = std::abs(checked_(offsets[j], "y [m]"));
+    if (y != tail.offsets) throw std::invalid_argument("the tail was made for other offsets");
     Work work;
     for (std::size_t i = 0; i < nb; ++i) {
-      check_interrupt();
-      const Real b = std::abs(beta[i]);
+      check_interrupt();  // one head integral per wavenumber
+      const Real b = std::abs(checked_(beta[i], "beta [rad/m]"));
+      if (b > tail.beta_max) throw std::invalid_argument("beta beyond the tail's beta_max");
       StripLoadReport r;
       if (is_singular(b)) {
         for (std::size_t j = 0; j < n_offsets; ++j)
           H[i * n_offsets + j] = Complex(std::numeric_limits<Real>::infinity(), 0.0);
       } else {
-        Tail here = tail;
-        here.values = tail.at(b * b, n_offsets);
-        r = integrate_(work, b, y, here);
-        finish_(work, H + i * n_offsets, &here.values);
+        work.shared_values = tail.at(b * b, n_offsets);
+        r = integrate_(work, b, y, tail);
+        finish_(work, H + i * n_offsets, &work.shared_values);
         r.error = work.error;
       }
       if (reports) reports[i] = r;
@@ -370,7 +426,7 @@ class StripLoadIntegrals {
     bool sinc_form;         // form 1 (a = G sinc, cos weight) or form 2 (a = G / (2 b gamma), sines)
     Real error = 0.0, table_error = 0.0, magnitude = 0.0;
   };
-  struct Tail;
+
   struct Work {
     Real beta = 0.0;
     std::vector<Real> y;
@@ -380,47 +436,19 @@ class StripLoadIntegrals {
     Real y_max = 0.0;
     Real lower = 0.0, upper = std::numeric_limits<Real>::infinity();  // the gamma range integrated
     const Tail* shared = nullptr;  // the shared tail beyond upper, if any
+    std::vector<Complex> shared_values;  // its values at this wavenumber
     Real error = 0.0, magnitude = 0.0;  // of the final panels (finish_)
     // scratch of add_panel_ (kept between panels: no allocation per panel)
     std::vector<Real> x, sine, cosine, j;
     std::vector<std::size_t> lanes;
   };
 
-  // The part of the integral beyond `start` when it is shared (evaluate_many): its values at
-  // the current wavenumber (n_offsets), its error bound and the magnitude of its integrand;
-  // the Chebyshev data it is interpolated from in u = beta^2. start = 0: none (evaluate()).
-  struct Tail {
-    Real start = 0.0, error = 0.0, magnitude = 0.0;
-    std::vector<Complex> values;
-    Real u_max = 0.0;
-    std::vector<Real> nodes;        // u_k
-    std::vector<Complex> samples;   // T(u_k, y_j) at k * n_offsets + j
-    std::vector<Complex> at(Real u, std::size_t ny) const {
-      // barycentric formula for the Chebyshev points of the first kind, weights
-      // (-1)^k sin((2k + 1) pi / 2n)
-      std::vector<Complex> out(ny, Complex(0.0));
-      const int n = static_cast<int>(nodes.size());
-      Real denominator = 0.0;
-      for (int k = 0; k < n; ++k) {
-        const Real d = u - nodes[k];
-        const Real wk = ((k % 2) ? -1.0 : 1.0) * std::sin((2 * k + 1) * pi / (2 * n));
-        if (d == 0.0) {
-          for (std::size_t j = 0; j < ny; ++j) out[j] = samples[k * ny + j];
-          return out;
-        }
-        const Real q = wk / d;
-        denominator += q;
-        for (std::size_t j = 0; j < ny; ++j) out[j] += q * samples[k * ny + j];
-      }
-      for (std::size_t j = 0; j < ny; ++j) out[j] /= denominator;
-      return out;
-    }
-  };
-
   // T(u, y) at the Chebyshev nodes of [0, u_max] and its check against one more point.
   Tail shared_tail_(Real beta_max, const std::vector<Real>& y) const {
     Tail tail;
     const std::size_t ny = y.size();
+    tail.beta_max = beta_max;
+    tail.offsets = y;
     tail.start = 3.0 * std::max(beta_max, table_.dense_end());
     tail.u_max = beta_max * beta_max;
     Work work;
@@ -431,13 +459,16 @@ class StripLoadIntegrals {
       tail.magnitude = std::max(tail.magnitude, work.magnitude);
     };
     tail.nodes.resize(tail_nodes);
+    tail.weights.resize(tail_nodes);
     tail.samples.resize(tail_nodes * ny);
     for (int k = 0; k < tail_nodes; ++k) {
+      tail.weights[k] = ((k % 2) ? -1.0 : 1.0) * std::sin((2 * k + 1) * pi / (2 * tail_nodes));
       tail.nodes[k] = 0.5 * tail.u_max * (1.0 + std::cos((2 * k + 1) * pi / (2 * tail_nodes)));
       tail_at(tail.nodes[k], &tail.samples[k * ny]);
     }
-    // the check point: midway (in the angle) between the two nodes nearest 1/3 of the range
-    const Real u_check = 0.5 * tail.u_max * (1.0 + std::cos(4.5 * pi / tail_nodes));
+    // the check point: midway in the angle between nodes 1 and 2 (angles 3 pi / 2n, 5 pi / 2n),
+    // where the interpolant is not pinned to a sample
+    const Real u_check = 0.5 * tail.u_max * (1.0 + std::cos(2.0 * pi / tail_nodes));
     std::vector<Complex> exact(ny);
     tail_at(u_check, exact.data());
     const std::vector<Complex> interpolated = tail.at(u_check, ny);
@@ -716,7 +747,7 @@ class StripLoadIntegrals {
       check_interrupt();  // up to max_panels refinements; each a few G evaluations
       Real smallest = std::numeric_limits<Real>::infinity();
       for (std::size_t q = 0; q < ny; ++q)
-        smallest = std::min(smallest, std::norm(shared ? H[q] + shared->values[q] : H[q]));
+        smallest = std::min(smallest, std::norm(shared ? H[q] + w.shared_values[q] : H[q]));
       smallest = std::sqrt(smallest);
       const Real target = std::max({tolerance_ * smallest, table_part + (shared ? shared->error : 0.0),
                                     floor_ * (magnitude + (shared ? shared->magnitude : 0.0))});

@@ -60,6 +60,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -116,6 +117,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     ready_ = std::make_unique<std::atomic<bool>[]>(blocks_.size());
     for (std::size_t k = 0; k < blocks_.size(); ++k) ready_[k].store(false, std::memory_order_relaxed);
     integrals_.resize(omegas_.size());
+    tails_.resize(omegas_.size());
   }
 
   /// Slowness nodes per lazily built block.
@@ -368,44 +370,41 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     in_parallel(new_rows.size(), [&](std::size_t r) {
       integrals_[new_rows[r]] = std::make_unique<StripLoadIntegrals>(exact_->integrals(omegas_[new_rows[r]]));
     });
-    // The work in groups of one row's missing blocks (missing is sorted: rows, then slowness)
-    // whose wavenumbers share a tail of the strip integrals (StripLoadIntegrals::evaluate_many):
-    // all those below the row's dense_end() together, above it those within a factor 2.
-    std::vector<std::vector<Complex>> built(missing.size());
-    std::vector<std::pair<std::size_t, std::size_t>> groups;  // [first, last) in missing
-    for (std::size_t q = 0; q < missing.size();) {
-      const std::size_t j = missing[q] / blocks_per_row_;
-      const Real k_d = integrals_[j]->table().dense_end();
-      const Real low = slowness_[(missing[q] % blocks_per_row_) * block] * omegas_[j];
-      std::size_t r = q + 1;
-      while (r < missing.size() && missing[r] / blocks_per_row_ == j) {
-        const std::size_t last = std::min(((missing[r] % blocks_per_row_) + 1) * block, slowness_.size());
-        const Real high = slowness_[last - 1] * omegas_[j];
-        if (high > std::max(k_d, 2.0 * low)) break;
-        ++r;
-      }
-      groups.emplace_back(q, r);
-      q = r;
+    // The far part of a block's strip integrals is shared (StripLoadIntegrals::tail_beyond):
+    // one tail per row and octave of the block's largest wavenumber (below the row's
+    // dense_end() all in one), kept with the row's kappa-table, so that a node's value does not
+    // depend on which blocks happened to be built together.
+    const Real centre = 0.0;
+    const auto octave_of = [&](std::size_t index) {
+      const std::size_t j = index / blocks_per_row_;
+      const std::size_t last = std::min((index % blocks_per_row_ + 1) * block, slowness_.size());
+      const Real beta_max = std::max(slowness_[last - 1] * omegas_[j], integrals_[j]->table().dense_end());
+      return static_cast<int>(std::ceil(std::log2(beta_max)));
+    };
+    std::vector<std::pair<std::size_t, int>> needed;  // (row, octave) without a tail yet
+    for (std::size_t index : missing) {
+      const std::size_t j = index / blocks_per_row_;
+      const int o = octave_of(index);
+      if (!tails_[j].count(o)) needed.emplace_back(j, o);
     }
+    std::sort(needed.begin(), needed.end());
+    needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+    std::vector<StripLoadIntegrals::Tail> made(needed.size());
+    in_parallel(needed.size(), [&](std::size_t q) {
+      made[q] = integrals_[needed[q].first]->tail_beyond(std::ldexp(1.0, needed[q].second), &centre, 1);
+    });
+    for (std::size_t q = 0; q < needed.size(); ++q) tails_[needed[q].first][needed[q].second] = std::move(made[q]);
+    std::vector<std::vector<Complex>> built(missing.size());
     count_work(WorkUnit::table_blocks, missing.size(), 0);
-    in_parallel(groups.size(), [&](std::size_t g) {
-      const auto [from, to] = groups[g];
-      const std::size_t j = missing[from] / blocks_per_row_;
-      std::vector<Real> beta;
-      for (std::size_t q = from; q < to; ++q) {
-        const std::size_t first = (missing[q] % blocks_per_row_) * block, last = std::min(first + block, slowness_.size());
-        for (std::size_t m = first; m < last; ++m) beta.push_back(slowness_[m] * omegas_[j]);
-      }
-      std::vector<Complex> h(beta.size());
-      const Real centre = 0.0;
-      integrals_[j]->evaluate_many(beta.data(), beta.size(), &centre, 1, h.data());
-      std::size_t at = 0;
-      for (std::size_t q = from; q < to; ++q) {
-        const std::size_t first = (missing[q] % blocks_per_row_) * block, last = std::min(first + block, slowness_.size());
-        built[q].assign(h.begin() + at, h.begin() + at + (last - first));
-        at += last - first;
-      }
-      count_work(WorkUnit::table_blocks, 0, to - from);
+    in_parallel(missing.size(), [&](std::size_t q) {
+      const std::size_t j = missing[q] / blocks_per_row_, first = (missing[q] % blocks_per_row_) * block;
+      const std::size_t last = std::min(first + block, slowness_.size());
+      std::vector<Real> beta(last - first);
+      for (std::size_t m = first; m < last; ++m) beta[m - first] = slowness_[m] * omegas_[j];
+      built[q].resize(last - first);
+      integrals_[j]->evaluate_with(tails_[j].at(octave_of(missing[q])), beta.data(), beta.size(), &centre, 1,
+                                   built[q].data());
+      count_work(WorkUnit::table_blocks, 0, 1);
     });
     for (std::size_t q = 0; q < missing.size(); ++q) {
       blocks_[missing[q]] = std::move(built[q]);
@@ -417,7 +416,10 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
       if (!integrals_[j]) continue;
       bool complete = true;
       for (std::size_t k = 0; k < blocks_per_row_ && complete; ++k) complete = !blocks_[j * blocks_per_row_ + k].empty();
-      if (complete) integrals_[j].reset();
+      if (complete) {
+        integrals_[j].reset();
+        tails_[j].clear();
+      }
     }
   }
 
@@ -461,6 +463,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   mutable std::vector<std::vector<Complex>> blocks_;                     // row j, block k at j * blocks_per_row_ + k
   std::unique_ptr<std::atomic<bool>[]> ready_;                            // block built (read without the lock)
   mutable std::vector<std::unique_ptr<StripLoadIntegrals>> integrals_;  // kappa-tables of incomplete rows
+  mutable std::vector<std::map<int, StripLoadIntegrals::Tail>> tails_;  // their shared tails, by octave
   mutable std::timed_mutex mutex_;
 };
 
