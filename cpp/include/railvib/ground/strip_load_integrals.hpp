@@ -166,6 +166,40 @@ inline void spherical_bessel_j(Real x, int count, Real* out) {
   for (int n = 0; n < count; ++n) out[n] *= scale;
 }
 
+/// Miller's recurrence for j_0 .. j_15 on `lanes` points x[index[l]] (1e-4 <= x <= 16) in
+/// lockstep, normalised by the sum rule (spherical_bessel_j16 says why it is safe).
+template <std::size_t lanes>
+inline void miller_chunk_16(const Real* x, const std::size_t* index, std::size_t used, Real* out) {
+  constexpr int count = 16;
+  Real inverse[lanes], current[lanes], next[lanes], norm[lanes], value[count][lanes];
+  Real largest = 0.0;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const Real xl = x[index[std::min(l, used - 1)]];
+    largest = std::max(largest, xl);
+    inverse[l] = 1.0 / xl;
+    current[l] = 1e-150;
+    next[l] = 0.0;
+    norm[l] = 0.0;
+  }
+  const int top = count + 8 + static_cast<int>(largest);
+  for (int n = top; n > 0; --n) {
+    const Real factor = 2 * n + 1;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      norm[l] += factor * current[l] * current[l];  // (2n+1) j_n^2 at n
+      const Real previous = factor * inverse[l] * current[l] - next[l];  // j_{n-1}
+      next[l] = current[l];
+      current[l] = previous;
+    }
+    if (n - 1 < count)
+      for (std::size_t l = 0; l < lanes; ++l) value[n - 1][l] = current[l];
+  }
+  for (std::size_t l = 0; l < used; ++l) {
+    const Real scale = 1.0 / std::sqrt(norm[l] + current[l] * current[l]);  // + j_0^2
+    Real* o = out + count * index[l];
+    for (int n = 0; n < count; ++n) o[n] = value[n][l] * scale;
+  }
+}
+
 /// @brief j_0 .. j_15 at several points x_k >= 0 at once: out[16 k + n] = j_n(x_k).
 /// The same three regimes as spherical_bessel_j (count 16), but Miller's recurrence runs on
 /// all its points in lockstep (independent chains: the processor overlaps them, where one
@@ -195,36 +229,16 @@ inline void spherical_bessel_j16(const Real* x, const Real* sine, const Real* co
       scratch.push_back(k);
     }
   }
-  constexpr std::size_t lanes = 8;
-  for (std::size_t start = 0; start < scratch.size(); start += lanes) {
-    const std::size_t used = std::min(lanes, scratch.size() - start);
-    Real inverse[lanes], current[lanes], next[lanes], norm[lanes], value[count][lanes];
-    Real largest = 0.0;
-    for (std::size_t l = 0; l < lanes; ++l) {
-      const Real xl = x[scratch[start + std::min(l, used - 1)]];  // idle lanes repeat the last point
-      largest = std::max(largest, xl);
-      inverse[l] = 1.0 / xl;
-      current[l] = 1e-150;
-      next[l] = 0.0;
-      norm[l] = 0.0;
-    }
-    const int top = count + 8 + static_cast<int>(largest);
-    for (int n = top; n > 0; --n) {
-      const Real factor = 2 * n + 1;
-      for (std::size_t l = 0; l < lanes; ++l) {
-        norm[l] += factor * current[l] * current[l];  // (2n+1) j_n^2 at n
-        const Real previous = factor * inverse[l] * current[l] - next[l];  // j_{n-1}
-        next[l] = current[l];
-        current[l] = previous;
-      }
-      if (n - 1 < count)
-        for (std::size_t l = 0; l < lanes; ++l) value[n - 1][l] = current[l];
-    }
-    for (std::size_t l = 0; l < used; ++l) {
-      const Real scale = 1.0 / std::sqrt(norm[l] + current[l] * current[l]);  // + j_0^2
-      Real* o = out + count * scratch[start + l];
-      for (int n = 0; n < count; ++n) o[n] = value[n][l] * scale;
-    }
+  // Miller's points in chunks of 8, 4, 2 or 1 lanes (no idle lanes beyond one chunk's
+  // rounding: a lone point, as on the centreline, runs one chain, not eight)
+  for (std::size_t start = 0; start < scratch.size();) {
+    const std::size_t left = scratch.size() - start;
+    const std::size_t used = left >= 8 ? 8 : left >= 4 ? 4 : left >= 2 ? 2 : 1;
+    if (used == 8) miller_chunk_16<8>(x, &scratch[start], used, out);
+    else if (used == 4) miller_chunk_16<4>(x, &scratch[start], used, out);
+    else if (used == 2) miller_chunk_16<2>(x, &scratch[start], used, out);
+    else miller_chunk_16<1>(x, &scratch[start], used, out);
+    start += used;
   }
 }
 
