@@ -117,9 +117,9 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--skip-long", action="store_true", help="leave out the 30-coach train")
     args = parser.parse_args()
-    pythons = {"after": sys.executable}
+    pythons = {"this": sys.executable}
     if args.before:
-        pythons = {"before": args.before, "after": sys.executable}
+        pythons = {"before": args.before, "this": sys.executable}
     cases = ["memory", "new_ground", "coaches1", "coaches10"] + ([] if args.skip_long else ["coaches30"]) + ["compliance"]
     print(f"load average (1 min) at start: {load()}")
     best: dict = {}
@@ -132,7 +132,7 @@ def main() -> None:
                     best[key] = result
     print(f"load average (1 min) at end: {load()}\n")
     names = list(pythons)
-    header = f"{'case (one core)':38s}" + "".join(f"{n:>12s}" for n in names) + ("   before/after" if len(names) > 1 else "")
+    header = f"{'case (one core)':38s}" + "".join(f"{n:>12s}" for n in names) + ("   before/this" if len(names) > 1 else "")
     print(header)
 
     def row(label, values, unit, ratio=None):

@@ -171,24 +171,27 @@ inline void spherical_bessel_j(Real x, int count, Real* out) {
 template <std::size_t lanes>
 inline void miller_chunk_16(const Real* x, const std::size_t* index, std::size_t used, Real* out) {
   constexpr int count = 16;
+  // Each lane starts at its own 16 + 8 + x (held at the seed until then), so that a value
+  // depends on its x alone, not on the points it shares a chunk with.
   Real inverse[lanes], current[lanes], next[lanes], norm[lanes], value[count][lanes];
-  Real largest = 0.0;
+  int start[lanes], top = 0;
   for (std::size_t l = 0; l < lanes; ++l) {
     const Real xl = x[index[std::min(l, used - 1)]];
-    largest = std::max(largest, xl);
+    start[l] = count + 8 + static_cast<int>(xl);
+    top = std::max(top, start[l]);
     inverse[l] = 1.0 / xl;
     current[l] = 1e-150;
     next[l] = 0.0;
     norm[l] = 0.0;
   }
-  const int top = count + 8 + static_cast<int>(largest);
   for (int n = top; n > 0; --n) {
     const Real factor = 2 * n + 1;
     for (std::size_t l = 0; l < lanes; ++l) {
-      norm[l] += factor * current[l] * current[l];  // (2n+1) j_n^2 at n
+      const bool running = n <= start[l];
+      norm[l] += running ? factor * current[l] * current[l] : 0.0;  // (2n+1) j_n^2 at n
       const Real previous = factor * inverse[l] * current[l] - next[l];  // j_{n-1}
-      next[l] = current[l];
-      current[l] = previous;
+      next[l] = running ? current[l] : 0.0;
+      current[l] = running ? previous : current[l];
     }
     if (n - 1 < count)
       for (std::size_t l = 0; l < lanes; ++l) value[n - 1][l] = current[l];
