@@ -255,7 +255,9 @@ def _slowness_nodes(ground, fine_ratio: float, extent=None) -> list:
 # (moving-load lines of the paper's tracks sample |beta| <= ~40 rad/m; the rail's bending
 # dominates far below 100); frequencies from 1e-4 Hz to 1 kHz, which covers omega = Omega -
 # beta c for those lines at load frequencies to 500 Hz and speeds to 100 m/s. Pairs outside
-# go to the exact ground (one kappa-table each, ~1-2 ms). The low ends matter: every line has
+# go to the exact ground (one kappa-table each, ~1-2 ms), except slownesses below the first
+# node (beta = 0, as in every line's probe), which read it: H is even in beta, and
+# (wavenumber_min / omega_max x c_P)^2 ~ 1e-11. The low ends matter: every line has
 # samples beside beta = Omega/c (omega = -+ c h/2, -+ 3 c h/2, ...) and, on fine grids, beside
 # beta = 0; with the ends at 0.05 Hz and 1e-3 rad/m those fell outside and cost half of a
 # warm Mk 3 rail-receptance step (0.96 s -> 0.48 s for 112 lines). The extra rows and blocks
