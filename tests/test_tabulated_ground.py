@@ -72,18 +72,17 @@ def test_table_symmetries_and_fallbacks(table):
     # beta, so H(beta) - H(0) ~ (beta / k)^2 <= (s_0 c_P)^2 ~ 1e-11; what is left is the
     # table's interpolation between rows at its low end (1e-3, as for any pair there)
     assert abs(k[3] / exact.stiffness(beta=beta[3:4], omega=omega[3:4])[0] - 1.0) <= 1e-3
-    zero = table.stiffness(beta=np.array([0.0, 1e-12]), omega=np.full(2, 2 * np.pi * 8.0))
+    zero = [table.stiffness(beta=np.array([b]), omega=np.array([2 * np.pi * 8.0]))[0] for b in (0.0, 1e-12)]
     assert zero[0] == zero[1] == k[3]
-    # a batch of 16 pairs or more at one frequency (a stationary load) is exact: one
+    # a batch of two pairs or more at one frequency (a stationary load) is exact: one
     # kappa-table serves them all
-    same = np.full(16, 2 * np.pi * 16.0)
-    many = np.linspace(0.1, 2.0, 16)
-    assert np.array_equal(table.stiffness(beta=many, omega=same), exact.stiffness(beta=many, omega=same))
-    # a smaller one (the one-pair probe of every moving-load line) is interpolated, exactly
-    # as the same pairs in a batch of several frequencies
-    few = table.stiffness(beta=beta[:3], omega=same[:3])
-    mixed = table.stiffness(beta=np.append(beta[:3], 1.0), omega=np.append(same[:3], 1.001 * same[0]))[:-1]
-    assert np.array_equal(few, mixed)
+    same = np.full(3, 2 * np.pi * 16.0)
+    assert np.array_equal(table.stiffness(beta=beta[:3], omega=same), exact.stiffness(beta=beta[:3], omega=same))
+    # a lone pair (the probe every moving-load line makes) is interpolated, exactly as in a
+    # batch of several frequencies
+    lone = table.stiffness(beta=beta[:1], omega=same[:1])
+    mixed = table.stiffness(beta=np.array([beta[0], 1.0]), omega=np.array([same[0], 1.001 * same[0]]))[:1]
+    assert np.array_equal(lone, mixed)
 
 
 def test_tabulated_rail_stiffness_along_a_moving_line_matches_the_exact_ground(lighter_on_table2):

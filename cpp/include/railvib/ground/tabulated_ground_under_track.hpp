@@ -43,8 +43,8 @@
 /// exist, so that the lines' many small requests on one row pay for it once.
 ///
 /// What is not interpolated goes to the exact ground: s > s_M, |omega| < omega_min or >
-/// omega_max, and every batch of 16 pairs or more that all share one omega (a stationary load,
-/// a fixed-point spectrum: the exact ground is then cheap). Off the centreline (y != 0) H is
+/// omega_max, and every batch of two pairs or more that all share one omega (a stationary
+/// load, a fixed-point spectrum: the exact ground is then cheap). Off the centreline (y != 0) H is
 /// always exact. Below s_0 (beta = 0 among them: the probe every moving-load line makes at
 /// beta = 0, omega = Omega) H is read at s_0: H is even in beta, H(beta) = H(0) + O((beta /
 /// k)^2) with k >= omega / c_fast the smallest wavenumber of the ground, so the node at s_0
@@ -238,10 +238,11 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   };
 
   /// A batch of pairs at one frequency goes to the exact ground (one kappa-table serves them
-  /// all: a stationary load, a fixed-point spectrum) from this size on; smaller ones (a probe
-  /// of one pair, as every moving-load line makes) are interpolated where tabulated: a
+  /// all: a stationary load, a fixed-point spectrum, and every batch of a stationary line, so
+  /// that one line never mixes exact and interpolated values) from this size on; a lone pair
+  /// (the probe every moving-load line makes at beta = 0) is interpolated where tabulated: a
   /// kappa-table costs 1-2 ms, an interpolation ~0.1 us.
-  static constexpr std::size_t exact_batch = 16;
+  static constexpr std::size_t exact_batch = 2;
 
   /// The stencil of a tabulated pair (beta >= 0 or not; |omega| in the table's range).
   Stencil stencil(Real beta, Real omega) const {
