@@ -36,6 +36,12 @@
 /// positive and decreasing, so |int_Gamma^inf r sin(lambda .)| <= min(int r, 2 r(Gamma) / lambda),
 /// for lambda = b + y and |b - y| and the worst offset (int r <= 1 / (2 b Gamma)).
 ///
+/// Many wavenumbers of one frequency (evaluate_many: a prediction's nodes, a group of the
+/// exact ground) share what lies beyond Gamma_0 = 3 max(max |beta|, k_d), k_d the end of the
+/// table's dense panels: there G(sqrt(beta^2 + gamma^2)) is analytic in u = beta^2 far beyond
+/// the batch's range of u, so that part is integrated at 6 Chebyshev nodes in u (and one
+/// check point) and interpolated; each wavenumber integrates [0, Gamma_0] only.
+///
 /// Error control. The error of a panel is estimated from its last two Legendre
 /// coefficients: |int (a - p) w| <= 2h max|a - p| ~ 2h (|c_15| + |c_14|) for any |w| <= 1
 /// (h the half-length), whatever y; form 2 counts twice (two sines). For smooth amplitudes
@@ -160,6 +166,85 @@ inline void spherical_bessel_j(Real x, int count, Real* out) {
   for (int n = 0; n < count; ++n) out[n] *= scale;
 }
 
+/// Miller's recurrence for j_0 .. j_15 on `lanes` points x[index[l]] (1e-4 <= x <= 16) in
+/// lockstep, normalised by the sum rule (spherical_bessel_j16 says why it is safe).
+template <std::size_t lanes>
+inline void miller_chunk_16(const Real* x, const std::size_t* index, std::size_t used, Real* out) {
+  constexpr int count = 16;
+  // Each lane starts at its own 16 + 8 + x (held at the seed until then), so that a value
+  // depends on its x alone, not on the points it shares a chunk with.
+  Real inverse[lanes], current[lanes], next[lanes], norm[lanes], value[count][lanes];
+  int start[lanes], top = 0;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const Real xl = x[index[std::min(l, used - 1)]];
+    start[l] = count + 8 + static_cast<int>(xl);
+    top = std::max(top, start[l]);
+    inverse[l] = 1.0 / xl;
+    current[l] = 1e-150;
+    next[l] = 0.0;
+    norm[l] = 0.0;
+  }
+  for (int n = top; n > 0; --n) {
+    const Real factor = 2 * n + 1;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const bool running = n <= start[l];
+      norm[l] += running ? factor * current[l] * current[l] : 0.0;  // (2n+1) j_n^2 at n
+      const Real previous = factor * inverse[l] * current[l] - next[l];  // j_{n-1}
+      next[l] = running ? current[l] : 0.0;
+      current[l] = running ? previous : current[l];
+    }
+    if (n - 1 < count)
+      for (std::size_t l = 0; l < lanes; ++l) value[n - 1][l] = current[l];
+  }
+  for (std::size_t l = 0; l < used; ++l) {
+    const Real scale = 1.0 / std::sqrt(norm[l] + current[l] * current[l]);  // + j_0^2
+    Real* o = out + count * index[l];
+    for (int n = 0; n < count; ++n) o[n] = value[n][l] * scale;
+  }
+}
+
+/// @brief j_0 .. j_15 at several points x_k >= 0 at once: out[16 k + n] = j_n(x_k).
+/// The same three regimes as spherical_bessel_j (count 16), but Miller's recurrence runs on
+/// all its points in lockstep (independent chains: the processor overlaps them, where one
+/// chain waits on its own latency), starts at 16 + 8 + x rather than 16 + 24 + x (for x in
+/// [1e-4, 16] the values agree with the longer start to 3e-16 absolute; |j_n| <= 1), and is
+/// normalised without a sine or cosine by the sum rule sum_n (2n+1) j_n(x)^2 = 1, the
+/// recurrence's positive seed fixing the sign (j_n(x) > 0 for n > x, as at the start).
+/// With the seed 1e-150 nothing overflows or underflows there: the values grow by at most
+/// ~1e128 (x = 1e-4, down from n = 24) and by at least ~1e10 (x = 16, from n = 40).
+/// x > 16 takes the upward recurrence from j_0, j_1, with sin x and cos x from `sine` and
+/// `cosine` (the caller has them by angle addition); x < 1e-4 the two-term series.
+/// scratch: reused between calls (no allocation once grown).
+inline void spherical_bessel_j16(const Real* x, const Real* sine, const Real* cosine, std::size_t nx, Real* out,
+                                 std::vector<std::size_t>& scratch) {
+  constexpr int count = 16;
+  scratch.clear();
+  for (std::size_t k = 0; k < nx; ++k) {
+    Real* o = out + count * k;
+    if (x[k] < 1e-4) {
+      spherical_bessel_j(x[k], count, o);
+    } else if (x[k] > count) {
+      const Real inverse = 1.0 / x[k];
+      o[0] = sine[k] * inverse;
+      o[1] = (o[0] - cosine[k]) * inverse;
+      for (int n = 1; n + 1 < count; ++n) o[n + 1] = (2 * n + 1) * inverse * o[n] - o[n - 1];
+    } else {
+      scratch.push_back(k);
+    }
+  }
+  // Miller's points in chunks of 8, 4, 2 or 1 lanes (no idle lanes beyond one chunk's
+  // rounding: a lone point, as on the centreline, runs one chain, not eight)
+  for (std::size_t start = 0; start < scratch.size();) {
+    const std::size_t left = scratch.size() - start;
+    const std::size_t used = left >= 8 ? 8 : left >= 4 ? 4 : left >= 2 ? 2 : 1;
+    if (used == 8) miller_chunk_16<8>(x, &scratch[start], used, out);
+    else if (used == 4) miller_chunk_16<4>(x, &scratch[start], used, out);
+    else if (used == 2) miller_chunk_16<2>(x, &scratch[start], used, out);
+    else miller_chunk_16<1>(x, &scratch[start], used, out);
+    start += used;
+  }
+}
+
 /// sin(u)/u, exact near 0.
 inline Real sinc(Real u) {
   if (std::abs(u) < 1e-4) return 1.0 - u * u / 6.0;
@@ -220,22 +305,121 @@ class StripLoadIntegrals {
       return report;
     }
     if (n_offsets == 0) return report;
-    Work work{beta, y, {}, {}};
-    initial_panels_(work);
-    refine_(work, report);
-    // Exact sums of the final panels (the running sums only steered the refinement).
-    std::vector<Complex> total(n_offsets, Complex(0.0));
-    Real quadrature = work.tail_bound, table_part = 0.0;
-    for (std::size_t p = 0; p < work.panels.size(); ++p) {
-      quadrature += work.panels[p].error;
-      table_part += work.panels[p].table_error;
-      for (std::size_t j = 0; j < n_offsets; ++j) total[j] += work.contributions[p * n_offsets + j];
-    }
-    const bool conjugate = omega_ < 0.0;
-    for (std::size_t j = 0; j < n_offsets; ++j) H[j] = conjugate ? std::conj(total[j]) : total[j];
-    report.error = quadrature + table_part;
-    report.panels = work.panels.size();
+    Work work;
+    report = integrate_(work, beta, y, Tail{});
+    finish_(work, H);
+    report.error = work.error;
     return report;
+  }
+
+  /// Batches from this size on share the integral beyond Gamma_0 (evaluate_many).
+  static constexpr std::size_t shared_tail_batch = 12;
+  /// Chebyshev nodes in u = beta^2 of the shared tail (with one check point: 7 tail integrals
+  /// for the batch, so batches from 12 wavenumbers on gain).
+  static constexpr int tail_nodes = 6;
+
+  /// @brief H(beta[i], offsets[j], omega) into H[i * n_offsets + j] for nb wavenumbers, with
+  /// reports[i] (if not null); as evaluate() for each, but batches of shared_tail_batch or more
+  /// share the part of the integral beyond
+  ///   Gamma_0 = 3 max(max |beta|, k_d),
+  /// k_d the table's dense_end() (every pole and branch point of G lies below it). There
+  /// kappa^2 = u + gamma^2 with u = beta^2 keeps G(kappa) away from its singularities, which
+  /// sit at u = kappa_p^2 - gamma^2, beyond -8 max(u) for gamma >= Gamma_0: the tail
+  ///   T(u, y) = (1/pi) int_Gamma_0^inf G(sqrt(u + gamma^2)) sinc(gamma b) cos(gamma y) d gamma
+  /// is analytic in u on an ellipse about [0, max u] of parameter rho >= 17 + sqrt(17^2 - 1)
+  /// ~ 34, and the 6-point Chebyshev interpolant in u misses it by ~34^-6 ~ 1e-9 relative. T is
+  /// integrated as evaluate() does (tolerance on |T| itself) at the 6 nodes and at one check
+  /// point; the miss there, with the nodes' own bounds, is the shared part of every bound. Each
+  /// wavenumber then integrates [0, Gamma_0] only, to tolerance against |head + T|, the
+  /// shared error counted in its floor: the ratio-2 panels of the table beyond Gamma_0 (about
+  /// a third of a wavenumber's panels in a prediction) are integrated 7 times instead of nb.
+  void evaluate_many(const Real* beta, std::size_t nb, const Real* offsets, std::size_t n_offsets, Complex* H,
+                     StripLoadReport* reports = nullptr) const {
+    std::vector<Real> y(n_offsets);
+    for (std::size_t j = 0; j < n_offsets; ++j) y[j] = std::abs(checked_(offsets[j], "y [m]"));
+    Real largest = 0.0;
+    for (std::size_t i = 0; i < nb; ++i) largest = std::max(largest, std::abs(checked_(beta[i], "beta [rad/m]")));
+    if (nb < shared_tail_batch || n_offsets == 0) {
+      for (std::size_t i = 0; i < nb; ++i) {
+        check_interrupt();  // one strip integral per wavenumber
+        const StripLoadReport r = evaluate(beta[i], offsets, n_offsets, H + i * n_offsets);
+        if (reports) reports[i] = r;
+      }
+      return;
+    }
+    evaluate_with(tail_beyond(largest, offsets, n_offsets), beta, nb, offsets, n_offsets, H, reports);
+  }
+
+  /// @brief The part of the integral beyond `start` = Gamma_0, shared by the wavenumbers up
+  /// to beta_max at the offsets it was made for (tail_beyond): its error bound, the magnitude
+  /// of its integrand and the Chebyshev data it is interpolated from in u = beta^2.
+  /// start = 0: none.
+  struct Tail {
+    Real start = 0.0, error = 0.0, magnitude = 0.0, beta_max = 0.0;
+    std::vector<Real> offsets;      // |y| it was integrated for
+    Real u_max = 0.0;
+    std::vector<Real> nodes;        // u_k
+    std::vector<Real> weights;      // the barycentric weights (-1)^k sin((2k + 1) pi / 2n)
+    std::vector<Complex> samples;   // T(u_k, y_j) at k * n_offsets + j
+    std::vector<Complex> at(Real u, std::size_t ny) const {
+      // barycentric formula for the Chebyshev points of the first kind, weights
+      // (-1)^k sin((2k + 1) pi / 2n)
+      std::vector<Complex> out(ny, Complex(0.0));
+      const int n = static_cast<int>(nodes.size());
+      Real denominator = 0.0;
+      for (int k = 0; k < n; ++k) {
+        const Real d = u - nodes[k];
+        const Real wk = weights[k];
+        if (d == 0.0) {
+          for (std::size_t j = 0; j < ny; ++j) out[j] = samples[k * ny + j];
+          return out;
+        }
+        const Real q = wk / d;
+        denominator += q;
+        for (std::size_t j = 0; j < ny; ++j) out[j] += q * samples[k * ny + j];
+      }
+      for (std::size_t j = 0; j < ny; ++j) out[j] /= denominator;
+      return out;
+    }
+  };
+
+
+  /// @brief The tail beyond Gamma_0 = 3 max(beta_max, k_d) for wavenumbers |beta| <=
+  /// beta_max at these offsets (evaluate_many's; a caller that evaluates one frequency in
+  /// several batches, as the k_G table's rows, keeps it for them all: the values do not then
+  /// depend on how the batches fell).
+  Tail tail_beyond(Real beta_max, const Real* offsets, std::size_t n_offsets) const {
+    std::vector<Real> y(n_offsets);
+    for (std::size_t j = 0; j < n_offsets; ++j) y[j] = std::abs(checked_(offsets[j], "y [m]"));
+    if (!(beta_max >= 0.0) || !std::isfinite(beta_max)) throw std::invalid_argument("beta_max [rad/m] must be finite and >= 0");
+    return shared_tail_(beta_max, y);
+  }
+
+  /// @brief As evaluate_many, with a tail made by tail_beyond() for these offsets and for
+  /// wavenumbers up to at least max |beta|.
+  /// @throws std::invalid_argument if the tail does not cover them
+  void evaluate_with(const Tail& tail, const Real* beta, std::size_t nb, const Real* offsets, std::size_t n_offsets,
+                     Complex* H, StripLoadReport* reports = nullptr) const {
+    std::vector<Real> y(n_offsets);
+    for (std::size_t j = 0; j < n_offsets; ++j) y[j] = std::abs(checked_(offsets[j], "y [m]"));
+    if (y != tail.offsets) throw std::invalid_argument("the tail was made for other offsets");
+    Work work;
+    for (std::size_t i = 0; i < nb; ++i) {
+      check_interrupt();  // one head integral per wavenumber
+      const Real b = std::abs(checked_(beta[i], "beta [rad/m]"));
+      if (b > tail.beta_max) throw std::invalid_argument("beta beyond the tail's beta_max");
+      StripLoadReport r;
+      if (is_singular(b)) {
+        for (std::size_t j = 0; j < n_offsets; ++j)
+          H[i * n_offsets + j] = Complex(std::numeric_limits<Real>::infinity(), 0.0);
+      } else {
+        work.shared_values = tail.at(b * b, n_offsets);
+        r = integrate_(work, b, y, tail);
+        finish_(work, H + i * n_offsets, &work.shared_values);
+        r.error = work.error;
+      }
+      if (reports) reports[i] = r;
+    }
   }
 
   /// @brief k_G(beta, omega) = 1 / H(beta, 0, omega) [N/m^2]; 0 at the singular point.
@@ -259,13 +443,98 @@ class StripLoadIntegrals {
     bool sinc_form;         // form 1 (a = G sinc, cos weight) or form 2 (a = G / (2 b gamma), sines)
     Real error = 0.0, table_error = 0.0, magnitude = 0.0;
   };
+
   struct Work {
-    Real beta;
+    Real beta = 0.0;
     std::vector<Real> y;
     std::vector<Panel> panels;
     std::vector<Complex> contributions;  // panels.size() x y.size()
     Real tail_start = 0.0, tail_bound = 0.0;
+    Real y_max = 0.0;
+    Real lower = 0.0, upper = std::numeric_limits<Real>::infinity();  // the gamma range integrated
+    const Tail* shared = nullptr;  // the shared tail beyond upper, if any
+    std::vector<Complex> shared_values;  // its values at this wavenumber
+    Real error = 0.0, magnitude = 0.0;  // of the final panels (finish_)
+    // scratch of add_panel_ (kept between panels: no allocation per panel)
+    std::vector<Real> x, sine, cosine, j;
+    std::vector<std::size_t> lanes;
   };
+
+  // T(u, y) at the Chebyshev nodes of [0, u_max] and its check against one more point.
+  Tail shared_tail_(Real beta_max, const std::vector<Real>& y) const {
+    Tail tail;
+    const std::size_t ny = y.size();
+    tail.beta_max = beta_max;
+    tail.offsets = y;
+    tail.start = 3.0 * std::max(beta_max, table_.dense_end());
+    tail.u_max = beta_max * beta_max;
+    Work work;
+    const auto tail_at = [&](Real u, Complex* out) {
+      integrate_(work, std::sqrt(u), y, Tail{}, tail.start);
+      finish_(work, out, nullptr, false);
+      tail.error = std::max(tail.error, work.error);
+      tail.magnitude = std::max(tail.magnitude, work.magnitude);
+    };
+    tail.nodes.resize(tail_nodes);
+    tail.weights.resize(tail_nodes);
+    tail.samples.resize(tail_nodes * ny);
+    for (int k = 0; k < tail_nodes; ++k) {
+      tail.weights[k] = ((k % 2) ? -1.0 : 1.0) * std::sin((2 * k + 1) * pi / (2 * tail_nodes));
+      tail.nodes[k] = 0.5 * tail.u_max * (1.0 + std::cos((2 * k + 1) * pi / (2 * tail_nodes)));
+      tail_at(tail.nodes[k], &tail.samples[k * ny]);
+    }
+    // the check point: midway in the angle between nodes 1 and 2 (angles 3 pi / 2n, 5 pi / 2n),
+    // where the interpolant is not pinned to a sample
+    const Real u_check = 0.5 * tail.u_max * (1.0 + std::cos(2.0 * pi / tail_nodes));
+    std::vector<Complex> exact(ny);
+    tail_at(u_check, exact.data());
+    const std::vector<Complex> interpolated = tail.at(u_check, ny);
+    Real miss = 0.0;
+    for (std::size_t j = 0; j < ny; ++j) miss = std::max(miss, std::abs(interpolated[j] - exact[j]));
+    tail.error += miss;
+    return tail;
+  }
+
+  // One wavenumber over gamma in [lower, upper] (upper: the shared tail's start, or infinity
+  // when tail.start = 0 and `lower` is 0 or the start of a tail being tabulated): panels,
+  // refinement; the contributions stay in `work` (finish_ sums them).
+  StripLoadReport integrate_(Work& w, Real beta, const std::vector<Real>& y, const Tail& tail,
+                             Real lower = 0.0) const {
+    w.beta = beta;
+    w.y = y;
+    w.y_max = *std::max_element(y.begin(), y.end());
+    w.panels.clear();
+    w.contributions.clear();
+    w.lower = lower;
+    w.upper = tail.start > 0.0 ? tail.start : std::numeric_limits<Real>::infinity();
+    w.shared = tail.start > 0.0 ? &tail : nullptr;
+    StripLoadReport report;
+    initial_panels_(w);
+    refine_(w, report);
+    report.panels = w.panels.size();
+    return report;
+  }
+
+  // H = the exact sum of the final panels (the running sums only steered the refinement) plus
+  // the shared tail's values if any; the bound of the report completed in w.
+  // (conjugate = false: as integrated, for a tail's samples, conjugated with the rest later)
+  void finish_(Work& w, Complex* H, const std::vector<Complex>* tail = nullptr, bool conjugate = true) const {
+    const std::size_t ny = w.y.size();
+    std::vector<Complex> total(ny, Complex(0.0));
+    Real quadrature = w.tail_bound, table_part = 0.0, magnitude = 0.0;
+    for (std::size_t p = 0; p < w.panels.size(); ++p) {
+      quadrature += w.panels[p].error;
+      table_part += w.panels[p].table_error;
+      magnitude += w.panels[p].magnitude;
+      for (std::size_t j = 0; j < ny; ++j) total[j] += w.contributions[p * ny + j];
+    }
+    if (tail)
+      for (std::size_t j = 0; j < ny; ++j) total[j] += (*tail)[j];
+    conjugate = conjugate && omega_ < 0.0;
+    for (std::size_t j = 0; j < ny; ++j) H[j] = conjugate ? std::conj(total[j]) : total[j];
+    w.error = quadrature + table_part + (w.shared ? w.shared->error : 0.0);
+    w.magnitude = magnitude;
+  }
 
   static Real checked_(Real value, const char* name) {
     if (!std::isfinite(value)) throw std::invalid_argument(std::string(name) + " must be finite, got " + std::to_string(value));
@@ -290,7 +559,7 @@ class StripLoadIntegrals {
   Panel make_panel_(const Work& w, Real lo, Real hi) const {
     Panel p{lo, hi, -1, false};
     const Real mid = 0.5 * (lo + hi);
-    if (mid < gamma_table_end_(w.beta)) p.source = static_cast<std::ptrdiff_t>(table_.panel_of(std::hypot(w.beta, mid)));
+    if (mid < gamma_table_end_(w.beta)) p.source = static_cast<std::ptrdiff_t>(table_.panel_of(std::sqrt(w.beta * w.beta + mid * mid)));
     p.sinc_form = mid * half_width_ < 1.0;
     return p;
   }
@@ -309,8 +578,12 @@ class StripLoadIntegrals {
     if (beta > 0.0)
       for (Real g = beta; g < std::min(first_mapped, end); g *= 2.0) s.push_back(g);
     s.push_back(end);
+    if (std::isfinite(w.upper)) {  // a head before a shared tail: up to its start
+      s.erase(std::remove_if(s.begin(), s.end(), [&](Real g) { return g >= w.upper; }), s.end());
+      s.push_back(w.upper);
+    }
     std::sort(s.begin(), s.end());
-    std::vector<Real> edges{0.0};
+    std::vector<Real> edges{w.lower};
     for (Real g : s) {
       if (g <= edges.back() * (1.0 + 1e-13)) continue;
       // End ratio at most 2 away from 0 (the amplitude varies on the scale of gamma there).
@@ -319,7 +592,7 @@ class StripLoadIntegrals {
     }
     for (std::size_t i = 0; i + 1 < edges.size(); ++i) add_panel_(w, make_panel_(w, edges[i], edges[i + 1]));
     w.tail_start = edges.back();
-    w.tail_bound = tail_bound_(w, w.tail_start);
+    w.tail_bound = std::isfinite(w.upper) ? 0.0 : tail_bound_(w, w.tail_start);
   }
 
   // Bound on what lies beyond gamma (in the far-field region, a = C r(gamma) sin(lambda gamma)
@@ -365,8 +638,11 @@ class StripLoadIntegrals {
     }
     Nodes factor, weight_bound;  // a = G * factor; |sinc(gamma b) cos(gamma y)| <= weight_bound
     if (p.sinc_form) {
-      const Nodes u = g * b;
-      factor = (u.abs() < 1e-4).select(1.0 - u * u / 6.0, u.sin() / u);
+      // sin(u)/u = sum_k (-u^2)^k / (2k+1)!, to k = 11 (u^24/25! < 1e-16 for |u| <= 2; form
+      // 1 panels have mid b < 1 and end ratio <= 2, so |u| < 2): no sine per node
+      const Nodes u2 = (g * b).square();
+      factor = Nodes::Constant(1.0);
+      for (int k = 11; k >= 1; --k) factor = 1.0 - u2 / Real((2 * k) * (2 * k + 1)) * factor;
       weight_bound = factor.abs();
     } else {
       factor = 1.0 / (2.0 * b * g);
@@ -381,7 +657,7 @@ class StripLoadIntegrals {
     for (int k = 0; k < n; ++k) c[k] = Complex(c2(k, 0), c2(k, 1));
 
     const Real forms = p.sinc_form ? 1.0 : 2.0;
-    p.error = forms / pi * 2.0 * h * (std::abs(c[n - 1]) + std::abs(c[n - 2]));
+    p.error = forms / pi * 2.0 * h * (std::sqrt(std::norm(c[n - 1])) + std::sqrt(std::norm(c[n - 2])));
     p.magnitude = forms / pi * h * (weight * amplitude.rowwise().norm().array()).sum();
     p.table_error = h / pi * (weight * error_G * weight_bound).sum();
 
@@ -393,14 +669,46 @@ class StripLoadIntegrals {
     } else {
       w.panels[slot] = p;
     }
-    std::array<Real, n> j;
     // sum_n c_n int_{-1}^{1} P_n(t) f(m + h t) dt with f = cos(y .) or sin(lambda .):
     // int P_n cos(x t) = 2 (-1)^(n/2) j_n(x) (n even), int P_n sin(x t) = 2 (-1)^((n-1)/2) j_n(x) (n odd).
-    const auto moments = [&](Real x, Complex& even, Complex& odd) {
-      detail::spherical_bessel_j(x, n, j.data());
+    // The signed coefficients once; the j_n of every argument x of the panel at once.
+    std::array<Complex, n> signed_c;
+    for (int k = 0; k < n; ++k) signed_c[k] = ((k / 2) % 2 ? -2.0 : 2.0) * c[k];
+    // The arguments x, per offset: y h (form 1); b h (form 2, y = 0); (b + y) h and, unless
+    // y = b, |b - y| h (form 2). Their sines and cosines (needed where x > 16, the upward
+    // recurrence) by angle addition from those of b h and y h.
+    w.x.clear();
+    w.sine.clear();
+    w.cosine.clear();
+    const Real bh = b * h;
+    const bool any_upward = (b + w.y_max) * h > n;
+    const Real sbh = any_upward ? std::sin(bh) : 0.0, cbh = any_upward ? std::cos(bh) : 1.0;
+    for (std::size_t q = 0; q < ny; ++q) {
+      const Real y = w.y[q], yh = y * h;
+      const bool upward = (p.sinc_form ? yh : (b + y) * h) > n;
+      const Real syh = upward && y != 0.0 ? std::sin(yh) : 0.0, cyh = upward && y != 0.0 ? std::cos(yh) : 1.0;
+      const auto lane = [&](Real x, Real sine, Real cosine) {
+        w.x.push_back(x);
+        w.sine.push_back(sine);
+        w.cosine.push_back(cosine);
+      };
+      if (p.sinc_form) {
+        lane(yh, syh, cyh);
+      } else if (y == 0.0) {
+        lane(bh, sbh, cbh);
+      } else {
+        lane((b + y) * h, sbh * cyh + cbh * syh, cbh * cyh - sbh * syh);
+        if (y != b) lane(std::abs(b - y) * h, (b > y ? 1.0 : -1.0) * (sbh * cyh - cbh * syh), cbh * cyh + sbh * syh);
+      }
+    }
+    w.j.resize(n * w.x.size());
+    detail::spherical_bessel_j16(w.x.data(), w.sine.data(), w.cosine.data(), w.x.size(), w.j.data(), w.lanes);
+    std::size_t next_lane = 0;
+    const auto moments = [&](Complex& even, Complex& odd) {
+      const Real* j = &w.j[n * next_lane++];
       even = odd = 0.0;
-      for (int k = 0; k < n; k += 2) even += ((k / 2) % 2 ? -2.0 : 2.0) * j[k] * c[k];
-      for (int k = 1; k < n; k += 2) odd += (((k - 1) / 2) % 2 ? -2.0 : 2.0) * j[k] * c[k];
+      for (int k = 0; k < n; k += 2) even += j[k] * signed_c[k];
+      for (int k = 1; k < n; k += 2) odd += j[k] * signed_c[k];
     };
     // Phases at the panel centre: sin((b +- y) m) and cos((b +- y) m) from those of b m and y m.
     const Real sb = std::sin(b * m), cb = std::cos(b * m);
@@ -410,19 +718,19 @@ class StripLoadIntegrals {
       const Real sy = y == 0.0 ? 0.0 : std::sin(y * m), cy = y == 0.0 ? 1.0 : std::cos(y * m);
       if (p.sinc_form) {
         // cos(y (m + h t)) = cos(y m) cos(y h t) - sin(y m) sin(y h t)
-        moments(y * h, even, odd);
+        moments(even, odd);
         sum = cy * even - sy * odd;
       } else if (y == 0.0) {
-        moments(b * h, even, odd);  // both sines are sin(b gamma)
+        moments(even, odd);  // both sines are sin(b gamma)
         sum = 2.0 * (sb * even + cb * odd);
       } else {
         // sin(l (m + h t)) = sin(l m) cos(l h t) + cos(l m) sin(l h t), l = b + y and b - y
-        moments((b + y) * h, even, odd);
+        moments(even, odd);
         sum = (sb * cy + cb * sy) * even + (cb * cy - sb * sy) * odd;
         if (y != b) {
           // sin((b - y)(m + h t)) with b - y = sign l: sin((b - y) m) cos(l h t) + sign cos((b - y) m) sin(l h t)
           const Real sign = b > y ? 1.0 : -1.0;
-          moments(std::abs(b - y) * h, even, odd);
+          moments(even, odd);
           sum += (sb * cy - cb * sy) * even + sign * (cb * cy + sb * sy) * odd;
         }
       }
@@ -448,17 +756,25 @@ class StripLoadIntegrals {
       magnitude += sign * w.panels[p].magnitude;
       for (std::size_t q = 0; q < ny; ++q) H[q] += sign * w.contributions[p * ny + q];
     };
+    // A head before a shared tail: H counts the tail's values, and the tail's error (which no
+    // refinement here can improve on) and magnitude join the table's in the floor.
+    const Tail* shared = w.shared;
+    const bool bounded = std::isfinite(w.upper);
     for (;;) {
       check_interrupt();  // up to max_panels refinements; each a few G evaluations
       Real smallest = std::numeric_limits<Real>::infinity();
-      for (const Complex& v : H) smallest = std::min(smallest, std::abs(v));
-      const Real target = std::max({tolerance_ * smallest, table_part, floor_ * magnitude});
+      for (std::size_t q = 0; q < ny; ++q)
+        smallest = std::min(smallest, std::norm(shared ? H[q] + w.shared_values[q] : H[q]));
+      smallest = std::sqrt(smallest);
+      const Real target = std::max({tolerance_ * smallest, table_part + (shared ? shared->error : 0.0),
+                                    floor_ * (magnitude + (shared ? shared->magnitude : 0.0))});
       if (quadrature + w.tail_bound <= target) return;
       if (w.panels.size() >= max_panels) {
         report.converged = false;
         return;
       }
-      if (worst.empty() || w.tail_bound >= worst.top().first) {
+      if (bounded && worst.empty()) return;  // nothing to integrate below the shared tail
+      if (!bounded && (worst.empty() || w.tail_bound >= worst.top().first)) {
         const Real lo = w.tail_start;
         w.tail_start = 2.0 * lo;
         w.tail_bound = tail_bound_(w, w.tail_start);
