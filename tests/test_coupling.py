@@ -129,3 +129,20 @@ def test_bad_construction():
         rv.TrainModel([rv.presets.vehicle("mk3")], tg)
     with pytest.raises(ValueError, match="track_ground"):
         rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]), WINKLER)
+
+
+def test_observation_forces_give_the_same_sum_over_the_axles():
+    # sum_l P_l exp(-i beta* a_l) = sum_k Q~_k exp(i omega a_k / c), omega = Omega - c beta*,
+    # at the table frequencies (no interpolation), for any beta* (exact: rounding, 1e-9).
+    m = model("mk3")
+    c = 30.0
+    table_f = np.geomspace(1.0, 100.0, 9)
+    table = m.rail_receptance_table(table_f, c)
+    omega = 2 * np.pi * np.concatenate([table_f, -table_f])
+    beta_star = np.linspace(-3.0, 3.0, omega.size)
+    Q = m.observation_forces(omega, beta_star, c, table_f, table)
+    P = m.wheel_rail_response(omega / (2 * np.pi), c, 1.0).force
+    a = m.axle_positions
+    direct = np.sum(P * np.exp(-1j * beta_star[:, None] * a[None]), axis=1)
+    observed = np.sum(Q * np.exp(1j * ((omega - c * beta_star) / c)[:, None] * a[None]), axis=1)
+    np.testing.assert_allclose(observed, direct, rtol=1e-9)

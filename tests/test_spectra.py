@@ -8,6 +8,7 @@ import railvib as rv
 from railvib import spectra as sp
 from railvib.prediction.input_checks import roughness_coverage
 from railvib.third_octave_bands import integrate_bands
+from railvib.track.critical_speed import CriticalSpeedWarning
 
 WINKLER = rv.WinklerFoundation(stiffness=1.0e8, damping=2.0e5)
 SLOW = 77.0   # stands in for the slowest ground wave speed on the Winkler bed [m/s]
@@ -66,16 +67,16 @@ def test_a_single_harmonic_reproduces_the_deterministic_response():
     reference = np.trapezoid([phase_averaged(n) for n in ns], ns, axis=0) / (ns[-1] - ns[0])
     settings = sp._Settings(frequencies_per_band=4, quadrature_points=800, force_points_per_decade=80,
                             ground_tolerance=1e-4)
-    freq, dynamic, quasi, _ = sp._spectra(m, c, np.array([0.0]), rough, rv.ThirdOctaveBands(12.5, 31.5),
-                                          settings, SLOW)
+    result = sp._spectra(m, c, np.array([0.0]), rough, rv.ThirdOctaveBands(12.5, 31.5), settings, SLOW)
+    freq, dynamic = result.frequency, result.dynamic
     # 4 %: the box edges fall inside quadrature cells (about 1 cell in 60 across the band);
     # observed <= 1.6 %.
     np.testing.assert_allclose(np.interp(f, freq, dynamic[0]), reference, rtol=0.04)
 
 
 def _levels(m, c, rough, bands, settings):
-    freq, dynamic, quasi, _ = sp._spectra(m, c, np.array([0.0]), rough, bands, settings, SLOW)
-    energy = sp._band_energy(freq, dynamic + quasi, bands)
+    result = sp._spectra(m, c, np.array([0.0]), rough, bands, settings, SLOW)
+    energy = sp._band_energy(result.frequency, result.dynamic + result.quasi, bands)
     return 10 * np.log10(energy[0])
 
 
@@ -306,3 +307,74 @@ def test_predict_takes_first_and_last_band_and_defaults_to_the_scenarios_bands()
     assert default_scenario().outputs.bands == sp.DEFAULT_BANDS
     with pytest.raises(ValueError, match="bands must lie within the computed range 1-250 Hz"):
         sp._check_bands((1.0, 315.0))
+
+
+def test_a_narrow_wave_gets_graded_cells_wherever_it_lies():
+    # The beta* rule at 86 Hz on the Table 2 ground (nodes k_s / 48 = 0.15 rad/m apart) on
+    # w / ((|b| - a)^2 + w^2), even in b like |U|^2, with w = 0.005 rad/m (the slab's wave
+    # near 86 Hz): the ordinary rule errs by up to tens of per cent depending on where a falls
+    # among the nodes (measured > 40 % over these a); with the wave's graded cells the rule is
+    # within 1e-5 for every a (exact on the graded cells; what is left, measured 3e-6, is the
+    # peak's tail w / d^2 on the ordinary cells beyond them).
+    omega, c, slow, w = 2 * np.pi * 86.0, 25.0, 77.2, 0.005
+    errors, graded = [], []
+    for a in np.linspace(1.60, 1.75, 7):
+        wave = rv.prediction.track_waves.TrackWave(a, -w, omega / slow / sp.QUADRATURE_POINTS)
+        for waves, out in (((), errors), ((wave,), graded)):
+            b, weight = sp._nodes(omega, c, slow, 5.0, 20.0, sp.QUADRATURE_POINTS, (), waves)
+            outer = sp._edges(omega, slow, 5.0, 20.0, sp.QUADRATURE_POINTS)[-1]
+            exact = 2 * (np.arctan((outer - a) / w) + np.arctan(a / w))
+            out.append(abs(np.sum(weight * w / ((np.abs(b) - a) ** 2 + w ** 2)) / exact - 1))
+    assert max(errors) > 0.4
+    assert max(graded) < 1e-5
+
+
+def test_the_slab_band_of_its_narrow_wave_converges_and_its_error_is_bounded():
+    # The slab at 25 m/s: its track-ground wave is 0.04-0.08 rad/m wide at 44-63 Hz where the
+    # nodes are 0.08-0.1 apart (0.5-0.8 spacings), and its forces couple the axles 16-19 m
+    # apart. Before the graded cells, the waves followed in frequency and the observation
+    # forces, the 50 Hz band at 5 m was 0.20 dB off a run with 4 x the nodes and 4 x the
+    # frequencies (106.917 against 106.721 dB); now within 0.03 dB (measured 0.021; every
+    # band and receiver within 0.06). Bound 0.1 dB, the converged-to claim; and the
+    # level_error of every band bounds its difference.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004")))
+    kw = dict(speed=25.0, distances=[5.0, 20.0], roughness=rv.roughness.preset("combined_default"), bands=(40.0, 63.0))
+    default = m.predict(**kw)
+    refined = m.predict(quadrature_points=4 * sp.QUADRATURE_POINTS, frequencies_per_band=4 * sp.FREQUENCIES_PER_BAND,
+                        **kw)
+    difference = np.abs(default.level_total - refined.level_total)
+    assert difference.max() < 0.1, difference
+    assert np.all(difference <= default.level_error), (difference, default.level_error)
+    assert default.undamped_waves == ()
+
+
+def test_an_undamped_track_ground_wave_is_reported_and_its_band_unbounded():
+    # The slab's wave crosses the real axis at 86.70 Hz, 1.711 rad/m (tests/test_track_waves.py
+    # shows why): the 80 Hz band's energy is unbounded in the model. It is said (warning,
+    # undamped_waves) and its level_error is inf; the level itself stays finite.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004")))
+    with pytest.warns(rv.UndampedWaveWarning, match=r"undamped at 86.7\d Hz .*80 Hz band"):
+        p = m.predict(speed=25.0, distances=[5.0], roughness=rv.roughness.preset("combined_default"),
+                      bands=(63.0, 100.0))
+    (frequency, wavenumber), = p.undamped_waves
+    assert frequency == pytest.approx(86.70, abs=0.02) and wavenumber == pytest.approx(1.711, abs=2e-3)
+    assert np.isinf(p.level_error[0, 1]) and np.all(np.isfinite(p.level_error[0, [0, 2]]))
+    assert np.all(np.isfinite(p.level_total))
+
+
+def test_the_error_estimate_bounds_an_under_resolved_band():
+    # Where the internal estimate exceeds the floor it must still bound the error: the soft
+    # soil at 83 m/s (supercritical), the quasi-static field radiating, at 2 observation
+    # frequencies per band instead of 4. Against 16 per band: the 16 and 20 Hz bands at 20 m
+    # are off by (measured) 0.09 and 0.20 dB, their level_error 0.34 and 0.63 dB.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track("mezher2016"), rv.presets.ground("mezher2016")))
+    kw = dict(speed=83.0, distances=[20.0], roughness=rv.roughness.preset("combined_default"), bands=(12.5, 25.0))
+    with pytest.warns(CriticalSpeedWarning):
+        coarse = m.predict(frequencies_per_band=2, **kw)
+        refined = m.predict(frequencies_per_band=16, **kw)
+    difference = np.abs(coarse.level_total - refined.level_total)
+    assert np.any(coarse.level_error > sp.ERROR_FLOOR)
+    assert np.all(difference <= coarse.level_error), (difference, coarse.level_error)

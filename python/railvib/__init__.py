@@ -13,7 +13,7 @@ from .ground import (DispersionCurves, HalfSpace, Layer, LayeredGround, Singular
                      track_ground_stiffness)
 from .paper import reproduce_paper
 from .prediction import (Passby, PassbyAssessment, PassbyMetrics, Prediction, ReceiverOnTrackWarning,
-                         RoughnessCoverageWarning, assess, predict, spectra)
+                         RoughnessCoverageWarning, UndampedWaveWarning, assess, predict, spectra)
 from .roughness import RoughnessSpectrum
 # The subpackage, callable: rv.study(...) runs a study (railvib.study.run_study). Dask and
 # xarray are imported only when one runs.
@@ -69,6 +69,7 @@ __all__ = [
     "Train",
     "TrainModel",
     "TwoAxleWagon",
+    "UndampedWaveWarning",
     "Vehicle",
     "WavenumberGrid",
     "WheelRailResponse",

@@ -35,6 +35,7 @@ import numpy as np
 
 from . import presets, progress
 from .ground.dispersion import dispersion_curves
+from .prediction.spectra import ERROR_FLOOR
 from .scenario import Scenario, ScenarioError, default_scenario, read_scenario
 from .scenario.resolved import ground_values, track_values, vehicle_values
 
@@ -254,9 +255,13 @@ def _level_table(prediction, speed: float, distances) -> str:
     coverage = getattr(prediction, "roughness_coverage", None)
     coverage = None if coverage is None else np.asarray(coverage, float)
     incomplete = coverage is not None and bool(np.any(coverage < 1.0))
+    # the bands whose estimated error exceeds what the default discretisation is validated to
+    error = getattr(prediction, "level_error", None)
+    error = None if error is None else np.max(np.asarray(error, float), axis=0)
+    uncertain = error is not None and bool(np.any(error > ERROR_FLOOR))
     lines.append(f"{'':>10s}" + "".join(f"{f'receiver {d:g} m':^{block}s}" for d in distances))
     lines.append(f"{'band [Hz]':>10s}" + f"{'total':>8s}{'qs':>7s}{'dyn':>7s}" * len(distances)
-                 + (f"{'roughness':>11s}" if incomplete else ""))
+                 + (f"{'roughness':>11s}" if incomplete else "") + (f"{'error':>11s}" if uncertain else ""))
     labels = np.atleast_1d(nominal_value(band_index(np.asarray(prediction.band_centres, float))))
     total, qs, dyn = (np.asarray(getattr(prediction, n), float)
                       for n in ("level_total", "level_quasistatic", "level_dynamic"))
@@ -264,8 +269,10 @@ def _level_table(prediction, speed: float, distances) -> str:
         row = f"{format(float(label), 'g'):>10s}"
         for i in range(len(distances)):
             row += f"{total[i, j]:8.1f}{qs[i, j]:7.1f}{dyn[i, j]:7.1f}"
-        if incomplete and coverage[j] < 1.0:
-            row += f"{_coverage_text(coverage[j]):>11s}"
+        if incomplete:
+            row += f"{_coverage_text(coverage[j]) if coverage[j] < 1.0 else '':>11s}"
+        if uncertain and error[j] > ERROR_FLOOR:
+            row += f"{'unbounded' if np.isinf(error[j]) else f'+-{error[j]:.2f}':>11s}"
         lines.append(row.rstrip())
     # The single numbers: the energy sum over the bands over T, and the same energy over T0 = 1 s.
     shift = 10.0 * np.log10(float(prediction.passby_time) / float(getattr(prediction, "reference_time", 1.0)))
@@ -280,6 +287,10 @@ def _level_table(prediction, speed: float, distances) -> str:
     if incomplete:
         lines.append("roughness: the fraction of the band's wavelengths c/f the roughness spectrum covers, where "
                      "it is not all: the dynamic part of those bands is incomplete ('none': missing)")
+    if uncertain:
+        lines.append(f"error: the estimated discretisation error of the total level [dB] (largest over the "
+                     f"receivers), where it exceeds the {ERROR_FLOOR:g} dB the defaults are validated to; "
+                     f"'unbounded': an undamped track-ground wave in the band (see the warning)")
     return "\n".join(lines)
 
 

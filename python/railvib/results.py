@@ -8,7 +8,9 @@ Everything here takes *prediction-like* objects: anything with
   [dB re ``reference_velocity``];
 - ``passby_time`` T [s] and ``reference_velocity`` v0 [m/s];
 - optionally ``exposure_*`` (the same energies over ``reference_time`` T0 = 1 s; else derived
-  from the levels, L_E = L + 10 lg(T / T0)), ``roughness_coverage`` (n_bands,), ``distances``
+  from the levels, L_E = L + 10 lg(T / T0)), ``level_error`` (n_receivers, n_bands) [dB], the
+  estimated discretisation error of the total level and exposure (inf where the band's energy
+  is unbounded in the model), ``roughness_coverage`` (n_bands,), ``distances``
   [m] and ``speed`` [m/s] (else pass them), and spectra: ``frequency`` (n_frequency,) [Hz]
   with any of :data:`SPECTRUM_NAMES` (n_receivers, n_frequency), the two-sided velocity
   energy spectra of the passby [(m/s)^2/Hz^2] (paper Eq. 34).
@@ -132,6 +134,11 @@ def _overall(prediction) -> dict:
         return {f"overall_{name}": total_level(value, axis=-1) for name, value in _band_values(prediction).items()}
 
 
+def _level_error(prediction) -> Optional[np.ndarray]:
+    value = getattr(prediction, "level_error", None)
+    return None if value is None else np.asarray(value, float)
+
+
 def _coverage(prediction) -> Optional[np.ndarray]:
     value = getattr(prediction, "roughness_coverage", None)
     return None if value is None else np.asarray(value, float)
@@ -180,11 +187,14 @@ def level_rows(predictions, speeds=None, distances=None) -> list:
         values = _band_values(p)
         overall = _overall(p)
         coverage = _coverage(p)
+        error = _level_error(p)
         for i, distance in enumerate(distances):
             for j, centre in enumerate(p.band_centres):
                 rows.append({"speed [m/s]": speed, "distance [m]": distance, "band [Hz]": nominal[j],
                              "band centre [Hz]": float(centre),
                              **{f"{name} [dB]": float(value[i, j]) for name, value in values.items()},
+                             # blank where the prediction does not say; inf where unbounded
+                             "level_error [dB]": "" if error is None else float(error[i, j]),
                              # blank where the prediction does not say (a prediction-like object)
                              "roughness_coverage [-]": "" if coverage is None else float(coverage[j]),
                              **{f"{name} [dB]": float(value[i]) for name, value in overall.items()},
@@ -199,7 +209,9 @@ def write_csv(path, predictions, speeds=None, distances=None) -> Path:
     Columns: speed [m/s], distance [m] (receiver from the track centreline), band [Hz]
     (nominal label), band centre [Hz] (exact), level_total / level_quasistatic / level_dynamic
     [dB re reference_velocity] over the passby time, exposure_total / _quasistatic / _dynamic
-    [dB re reference_velocity] (the same energy over T0 = 1 s), roughness_coverage [-] (the
+    [dB re reference_velocity] (the same energy over T0 = 1 s), level_error [dB] (the estimated
+    discretisation error of level_total and exposure_total; inf where the band's energy is
+    unbounded in the model: an undamped track-ground wave), roughness_coverage [-] (the
     fraction of the band's wavelengths c/f the roughness covers: below 1 the dynamic part is
     incomplete), overall_level_* and overall_exposure_* [dB] (the energy sum over the bands,
     the same on every row of a speed and receiver), passby_time [s], reference_velocity [m/s].
@@ -268,7 +280,7 @@ def results_document(predictions, speeds=None, distances=None, metadata: Optiona
     document = {
         "units": {"speed": "m/s", "distance": "m", "band_centres": "Hz", "passby_time": "s",
                   "reference_velocity": "m/s", "levels": _level_unit(first), "exposure_levels": _level_unit(first),
-                  "overall_levels": _level_unit(first), "roughness_coverage": "-",
+                  "overall_levels": _level_unit(first), "roughness_coverage": "-", "level_error": "dB",
                   **({"frequency": "Hz", **{name: _spectrum_unit(name) for name in spectra}} if spectra else {})},
         "meaning": {
             "level": "band level over the passby time T: 10 lg(band energy / (T v0^2))",
@@ -276,6 +288,9 @@ def results_document(predictions, speeds=None, distances=None, metadata: Optiona
             "overall": "energy sum over the bands, 10 lg sum_b 10^(L_b/10), per receiver",
             "roughness_coverage": "fraction (0 to 1) of each band's wavelength range c/f the roughness spectrum "
                                   "covers; below 1 the band's dynamic part is incomplete, at 0 it is missing",
+            "level_error": "estimated discretisation error of level_total and exposure_total [dB]; null where the "
+                           "band's energy is unbounded in the model (an undamped track-ground wave, at the "
+                           "undamped_waves' frequency [Hz] and wavenumber [rad/m])",
             **{name: text["meaning"] for name, text in _spectrum_descriptions(spectra).items()},
         },
         "reference_velocity": float(first.reference_velocity),
@@ -294,6 +309,10 @@ def results_document(predictions, speeds=None, distances=None, metadata: Optiona
         entry.update({name: _finite_or_none(value) for name, value in _band_values(p).items()})
         coverage = _coverage(p)
         entry["roughness_coverage"] = None if coverage is None else [float(c) for c in coverage]
+        error = _level_error(p)
+        if error is not None:
+            entry["level_error"] = _finite_or_none(error)
+            entry["undamped_waves"] = [[float(f), float(b)] for f, b in getattr(p, "undamped_waves", ())]
         entry.update({name: _finite_or_none(value) for name, value in _overall(p).items()})
         spectra = _spectra(p)
         if spectra:
@@ -311,9 +330,11 @@ def write_json(path, predictions, speeds=None, distances=None, metadata: Optiona
     [m], band_centres [Hz], band_labels [Hz], and per speed: speed [m/s], passby_time [s],
     regime with slowest_wave_speed and slowest_shear_speed [m/s] (docs/model.md, "Speed
     regimes"), level_* and exposure_* (n_receivers x n_bands) [dB re reference_velocity],
-    roughness_coverage (n_bands) [-], overall_level_* and overall_exposure_* (n_receivers)
-    [dB], frequency [Hz] and the exported spectra where present. Non-finite values (the level
-    of a band with no energy) are null.
+    roughness_coverage (n_bands) [-], level_error (n_receivers x n_bands) [dB] with
+    undamped_waves ([frequency Hz, wavenumber rad/m] each) where the predictions have them,
+    overall_level_* and overall_exposure_* (n_receivers) [dB], frequency [Hz] and the exported
+    spectra where present. Non-finite values (the level of a band with no energy, the
+    level_error of a band whose energy is unbounded) are null.
     """
     path = Path(path)
     path.write_text(json.dumps(results_document(predictions, speeds, distances, metadata), indent=1) + "\n",
@@ -336,7 +357,7 @@ def to_dataframe(predictions, speeds=None, distances=None):
     """A pandas DataFrame of the levels, one row per (speed, receiver, band).
 
     Columns speed [m/s], distance [m], band [Hz] (nominal), band_centre [Hz], level_* and
-    exposure_* [dB re reference_velocity], roughness_coverage [-], overall_level_* and
+    exposure_* [dB re reference_velocity], level_error [dB], roughness_coverage [-], overall_level_* and
     overall_exposure_* [dB] (energy sums over the bands), passby_time [s]; the units are in
     ``frame.attrs["units"]``. Needs pandas (``pip install 'railvib[data]'``).
     """
@@ -348,7 +369,7 @@ def to_dataframe(predictions, speeds=None, distances=None):
     first = _as_list(predictions)[0]
     frame.attrs["units"] = {"speed": "m/s", "distance": "m", "band": "Hz", "band_centre": "Hz",
                             **{name: _level_unit(first) for name in LEVEL_NAMES + EXPOSURE_NAMES + OVERALL_NAMES},
-                            "roughness_coverage": "-", "passby_time": "s"}
+                            "level_error": "dB", "roughness_coverage": "-", "passby_time": "s"}
     frame.attrs["reference_velocity"] = float(first.reference_velocity)
     return frame
 
@@ -369,7 +390,8 @@ def to_xarray(predictions, speeds=None, distances=None):
     Variables level_*, exposure_* (speed, receiver, band) [dB re v0]; overall_level_*,
     overall_exposure_* (speed, receiver) [dB], the energy sums over the bands;
     roughness_coverage (speed, band) [-] where the predictions have it; passby_time (speed)
-    [s]; v0 in ``attrs["reference_velocity"]`` [m/s]. The spectra (:data:`EXPORTED_SPECTRA`,
+    [s]; level_error (speed, receiver, band) [dB] where the predictions have it; v0 in
+    ``attrs["reference_velocity"]`` [m/s]. The spectra (:data:`EXPORTED_SPECTRA`,
     each with its unit and meaning in its attrs) are on (speed, receiver, frequency_index)
     with the coordinate ``frequency`` (speed, frequency_index) [Hz]: each speed has its own
     frequency grid (it follows the array factor, c / (16 x axle span) apart), so the grids
@@ -388,6 +410,11 @@ def to_xarray(predictions, speeds=None, distances=None):
     data.update({name: (("speed", "receiver"), np.stack([values[name] for values in overall]),
                         {"units": unit, "long_name": f"{name.replace('_', ' ')}: energy sum over the bands"})
                  for name in overall[0]})
+    errors = [_level_error(p) for p in predictions]
+    if all(e is not None for e in errors):
+        data["level_error"] = (("speed", "receiver", "band"), np.stack(errors),
+                               {"units": "dB", "long_name": "estimated discretisation error of level_total "
+                                                            "(inf: the band's energy is unbounded in the model)"})
     coverage = [_coverage(p) for p in predictions]
     if all(c is not None for c in coverage):
         data["roughness_coverage"] = (("speed", "band"), np.stack(coverage),

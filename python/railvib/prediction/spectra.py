@@ -23,13 +23,19 @@ P_w is even in f); the exposure level uses T0 = 1 s instead of T.
 How the integral is evaluated (all choices automatic, each checked by refinement in
 ``tests/test_spectra.py``):
 
-1. Reduced forces. With ``P_l = Q_l exp(i beta a_l)``, ``sum_l P_l exp(-i beta* a_l) =
-   sum_l Q_l exp(i 2 pi f a_l / c)``: the phase of the roughness along the train drops out,
-   and Q (:meth:`TrainModel.reduced_forces`) is smooth in Omega. It is solved exactly at every
-   quadrature node from the exact train receptance and phases, with the rail receptances at
-   the distinct axle distances interpolated from ONE table on a logarithmic grid of positive
-   excitation frequencies (``force_points_per_decade``; negative Omega by conjugation). That
-   table is the only call on the moving-load engine.
+1. Observation forces. With P the wheel-rail forces of the roughness harmonic (paper Eq. 22,
+   P = -C^-1 z, z_k = exp(i beta a_k)), ``sum_l P_l exp(-i beta* a_l) = sum_k Q~_k exp(i 2 pi
+   f a_k / c)`` with ``Q~ = -conj(e*) o C^-T e*``, e*_l = exp(-i beta* a_l)
+   (:meth:`TrainModel.observation_forces`): every phase along the train that turns fast with
+   the observation frequency f is in the array factor exp(i 2 pi f a_k / c), applied exactly,
+   and Q~ varies with f only through C(Omega) and the ground. (The reduced forces Q = P
+   exp(-i beta a) keep, in their coupling terms, exp(i Omega (a_k - a_l) / c), which turns
+   once per c / |a_k - a_l| Hz: 1.3 Hz at 25 m/s across a Mk 3. On the slab, whose waves carry
+   the coupling 16-19 m, D interpolated from 8 points per band was 0.2 dB off at 50 Hz, 5 m.)
+   Solved exactly at every quadrature node from the exact train receptance and phases, with
+   the rail receptances at the distinct axle distances interpolated from ONE table on a
+   logarithmic grid of positive excitation frequencies (``force_points_per_decade``; negative
+   Omega by conjugation). That table is the only call on the moving-load engine.
 2. Quadrature in beta* per observation frequency (dn = d beta* / 2 pi): the two-point
    Gauss-Legendre rule on cells, so that the node spacing is about ``k_s /
    quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the slowest
@@ -45,13 +51,33 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    beta* = 0 with ~4 nodes across its half-power width). P_z jumps to 0 at the ends of the
    roughness range: cells end there, and nodes outside are dropped, so Omega = 0 is never a
    node.
+   Track-ground waves. A lightly damped track carries waves whose |U|^2 peaks are far
+   narrower than that spacing (the slab: 0.005-0.07 rad/m wide at 44-90 Hz, nodes 0.08-0.15
+   apart). They are the zeros of 1/T_G, found at every observation frequency from its samples
+   at the nodes and refined (:mod:`railvib.prediction.track_waves`); each one narrower than
+   NARROW node spacings gets cells graded towards it on which the Gauss points are taken in
+   theta, beta* = a + |d| tan(theta), exact for its Lorentzian peak. Where none is narrow
+   the rule is the ordinary one, node for node (the ballasted tracks of the paper have only
+   marginal ones, 1.8-2 spacings wide, e.g. at 65-90 Hz under the heavier track).
 3. Observation frequencies: the smooth ground and force factors
-   ``D_lm = (1/2pi) int |U|^2 Q_l Q_m^* P_z d beta* / c^2`` and the quasi-static |U|^2 are
-   computed at ``frequencies_per_band`` log-spaced points per band and interpolated, cubic in
-   ln f: D as its coherent part q q^H (q the dominant eigenvector, scaled) plus the rest R
-   (:func:`_coherent_part` says why), the quasi-static part as the complex U. The fast array factor
+   ``D_lm = (1/2pi) int |U|^2 Q~_l Q~_m^* P_z d beta* / c^2`` and the quasi-static |U|^2 are
+   computed at ``frequencies_per_band`` log-spaced points per band (twice as many where the
+   ground's waves beat at the farthest receiver, :func:`_observation_frequencies`) and
+   interpolated, cubic in ln f: D as its coherent part q q^H (q the dominant eigenvector,
+   scaled) plus the rest R (:func:`_coherent_part` says why), the quasi-static part as the
+   complex U. The contribution of a narrow wave to D goes as 1/|d(f)|: where |d| changes by
+   more than WIDTH_CHANGE (in ln) between two observation frequencies, or changes sign, the
+   interval is split (:func:`_followed_frequencies`, up to FOLLOW_ROUNDS times, to
+   SMALLEST_INTERVAL). Near and above the Rayleigh speed the quasi-static U is also taken at
+   the midpoints (its phase turns with f in the Mach cone). The fast array factor
    ``exp(i 2 pi f (a_l - a_m)/c)`` is applied exactly on a fine grid of spacing
    ``c / (16 x axle span)`` before the band integration (trapezoid with the edges inserted).
+4. The error estimate per band (``Prediction.level_error``): a third of the change of the
+   band level when the factors are interpolated through every other observation frequency
+   only, at least ERROR_FLOOR (the accuracy the defaults are validated to, which covers what
+   that difference cannot see); inf where a track-ground wave crosses the real axis in the
+   band (its energy is then unbounded in the model: UndampedWaveWarning, docs/model.md,
+   section 11).
 """
 
 from __future__ import annotations
@@ -75,6 +101,7 @@ from ..ground.under_track import MAXIMUM_SPEED
 from ..roughness.spectrum import RoughnessSpectrum
 from ..third_octave_bands import BandsLike, ThirdOctaveBands, as_bands, decibels, integrate_bands
 from ..track.critical_speed import CriticalSpeedWarning, critical_speed_or_none, speed_warning
+from . import track_waves
 from .input_checks import roughness_coverage, warn_incomplete_coverage, warn_receivers_on_track
 
 @runtime_checkable
@@ -99,6 +126,9 @@ class CoupledModel(Protocol):
 
 
     def reduced_forces(self, omega, speed, table_frequency, table_values) -> np.ndarray: ...
+
+
+    def observation_forces(self, omega, wavenumber, speed, table_frequency, table_values) -> np.ndarray: ...
 
 
 #: Band centres the prediction can compute [Hz] (IEC 61260-1 base-10): 1 to 250 Hz.
@@ -162,6 +192,11 @@ class Prediction:
     regime: the speed against the ground's slowest wave speeds, "subcritical", "near the
     Rayleigh speed" or "supercritical" (:func:`speed_regime`), with slowest_wave_speed (the
     slowest Rayleigh speed) and slowest_shear_speed [m/s] compared.
+    level_error (n_receivers, n_bands): the estimated discretisation error of level_total and
+    exposure_total [dB] (from the interpolation between observation frequencies; inf in a
+    band whose energy is unbounded in the model: see undamped_waves).
+    undamped_waves: (frequency [Hz], wavenumber [rad/m]) of each track-ground wave that crosses
+    the real wavenumber axis (:class:`railvib.UndampedWaveWarning`).
     """
 
     band_centres: np.ndarray
@@ -192,6 +227,8 @@ class Prediction:
     regime: str = ""
     slowest_wave_speed: float = float("nan")
     slowest_shear_speed: float = float("nan")
+    level_error: Optional[np.ndarray] = None
+    undamped_waves: tuple = ()
 
     @property
     def speed_regime(self) -> SpeedRegime:
@@ -366,21 +403,66 @@ def _gauss_2(edges):
     return nodes, np.repeat(half, 2)
 
 
-def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, points: int, breaks=()):
-    """beta* quadrature nodes and weights [rad/m] for one observation frequency (docstring 2):
-    two Gauss points per cell, cells twice the node spacing. ``breaks``: |beta*| [rad/m] where
-    the integrand jumps (the ends of the roughness range): cell edges there (and at -|beta*|)."""
+def _edges(omega: float, slow: float, y_min: float, y_max: float, points: int) -> np.ndarray:
+    """Cell edges of the ordinary beta* rule on [0, 2 k_s + DECAY / y_min] [rad/m] (docstring 2):
+    cells of width 2 k_s / points within 2 k_s, graded beyond."""
     k_s = omega / slow
     inner, outer = 2.0 * k_s, 2.0 * k_s + DECAY / y_min
     spacing = k_s / points
-    edges = np.concatenate([_cell_edges(0.0, inner, 2.0 * spacing), _graded_edges(
+    return np.concatenate([_cell_edges(0.0, inner, 2.0 * spacing), _graded_edges(
         inner, outer, lambda d: 2.0 * min(4.0 * spacing, 0.25 / min(y_max, DECAY / max(d, 1e-300))))[1:]])
+
+
+def _nodes(omega: float, speed: float, slow: float, y_min: float, y_max: float, points: int, breaks=(),
+           waves=()):
+    """beta* quadrature nodes and weights [rad/m] for one observation frequency (docstring 2):
+    two Gauss points per cell, cells twice the node spacing. ``breaks``: |beta*| [rad/m] where
+    the integrand jumps (the ends of the roughness range): cell edges there (and at -|beta*|).
+    ``waves``: narrow track-ground waves (:class:`railvib.prediction.track_waves.TrackWave`):
+    the ordinary cells within EXTENT cells of each are replaced by cells graded towards it, on
+    which the two Gauss points are taken in theta, beta = a + |d| tan(theta) (exact for the
+    wave's Lorentzian peak; :mod:`railvib.prediction.track_waves`)."""
+    edges = _edges(omega, slow, y_min, y_max, points)
+    outer = edges[-1]
+    regions = []
+    for wave in waves:
+        a = wave.wavenumber
+        if not 0.0 < a < outer:
+            continue
+        j = min(int(np.searchsorted(edges, a)) - 1, edges.size - 2)
+        cell = edges[j + 1] - edges[j]
+        graded = track_waves.graded_edges(wave, cell)
+        regions.append((graded[0] - 0.5 * cell, graded[-1] + 0.5 * cell, graded, wave))
+    if regions:
+        drop = np.zeros(edges.size, dtype=bool)
+        for lo, hi, _, _ in regions:
+            drop |= (edges > lo) & (edges < hi)
+        drop[[0, -1]] = False
+        added = np.concatenate([g for _, _, g, _ in regions])
+        edges = np.union1d(edges[~drop], added[(added > 0.0) & (added < outer)])
     for b in breaks:
-        if 0.0 < b < outer and np.min(np.abs(edges - b)) > 1e-9 * spacing:
+        if 0.0 < b < outer and np.min(np.abs(edges - b)) > 1e-9 * omega / slow / points:
             edges = np.sort(np.append(edges, b))
+    half, w_half = _gauss_2(edges)
+    if regions:
+        # cells inside a graded region take the mapped rule of the nearest wave in it
+        lower, upper = edges[:-1], edges[1:]
+        middle = 0.5 * (lower + upper)
+        centre = np.full(middle.size, np.nan)
+        width = np.zeros(middle.size)
+        for lo, hi, graded, wave in regions:
+            inside = (middle > graded[0]) & (middle < graded[-1])
+            nearer = inside & (np.isnan(centre) | (np.abs(middle - wave.wavenumber) < np.abs(middle - centre)))
+            centre[nearer] = wave.wavenumber
+            width[nearer] = max(wave.width, 1e-12 * wave.wavenumber)
+        mapped = np.flatnonzero(~np.isnan(centre))
+        nodes, weights = track_waves.mapped_gauss_2(lower[mapped], upper[mapped], centre[mapped], width[mapped])
+        half = half.reshape(-1, 2)
+        w_half = w_half.reshape(-1, 2)
+        half[mapped], w_half[mapped] = nodes, weights
+        half, w_half = half.ravel(), w_half.ravel()
     # mirrored exactly: U(beta*) is even in beta* (track and ground are), so the ground is
     # computed once per |beta*|
-    half, w_half = _gauss_2(edges)
     return np.concatenate([-half[::-1], half]), np.concatenate([w_half[::-1], w_half])
 
 
@@ -416,22 +498,63 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
 
     # coarse observation frequencies: log-spaced, covering every band's edges
     coarse = _observation_frequencies(bands, settings.frequencies_per_band, y_max, tg.ground)
+    ends = TWO_PI * c * np.array([n_lo, n_hi])
 
-    # 1. quadrature nodes per coarse frequency, restricted to where P_z > 0
-    t0 = time.perf_counter()
-    node_sets = []
-    for f in coarse:
+    def rule(f, waves=()):
+        """The beta* nodes at f restricted to where P_z > 0: (beta*, weight, Omega)."""
         omega = TWO_PI * f
         # P_z = 0 outside [n_lo, n_hi]: Omega = omega + c beta* = +-2 pi c n there, cell edges
-        ends = TWO_PI * c * np.array([n_lo, n_hi])
         breaks = np.abs(np.concatenate([ends - omega, -ends - omega])) / c
-        beta_star, weight = _nodes(omega, c, slow, y_min, y_max, settings.quadrature_points, breaks)
+        beta_star, weight = _nodes(omega, c, slow, y_min, y_max, settings.quadrature_points, breaks, waves)
         big_omega = omega + c * beta_star
         n = np.abs(big_omega) / (TWO_PI * c)
         keep = (n >= n_lo) & (n <= n_hi) & (big_omega != 0)
-        node_sets.append((beta_star[keep], weight[keep], big_omega[keep]))
-    all_omega = np.concatenate([s[2] for s in node_sets]) if node_sets else np.zeros(0)
-    timing["nodes"] = time.perf_counter() - t0
+        return beta_star[keep], weight[keep], big_omega[keep]
+
+    def observe(f):
+        # 1. the ordinary nodes; U there and at the quasi-static beta* = -omega/c (the last row)
+        beta_star, weight, big_omega = rule(f)
+        U, transfer = _ground_displacement(tg, np.concatenate([beta_star, [TWO_PI * f / c]]), y, f,
+                                           settings.ground_tolerance, with_transfer=True)
+        u_qs = U[-1] / c                                    # the quasi-static S per axle load
+        U, transfer = U[:-1], transfer[:-1]
+        # 2. the track-ground waves, from 1/T_G at the nodes; narrow ones get graded cells
+        waves = _track_ground_waves(tg, f, np.abs(beta_star), transfer)
+        narrow = [wave for wave in waves if wave.narrow]
+        if narrow:
+            old = np.abs(beta_star)
+            beta_star, weight, big_omega = rule(f, narrow)
+            magnitude = np.abs(beta_star)
+            order = np.argsort(old)
+            at = np.clip(np.searchsorted(old[order], magnitude), 0, old.size - 1)
+            known = old[order][at] == magnitude
+            rows = np.empty((magnitude.size, y.size), dtype=complex)
+            rows[known] = U[order][at[known]]
+            if not np.all(known):
+                rows[~known] = _ground_displacement(tg, magnitude[~known], y, f, settings.ground_tolerance)
+            U = rows
+        return _Observation(float(f), beta_star, weight, big_omega, U, u_qs, tuple(waves))
+
+    # 1. per coarse frequency (independent frequencies: threads, the engine releases the GIL):
+    # the nodes, the ground at them, the track-ground waves; then more frequencies where a
+    # narrow wave changes faster than the coarse points can follow (_followed_frequencies)
+    t0 = time.perf_counter()
+    with progress.task("observation frequencies", total=int(coarse.size), unit="frequencies") as shown:
+        found = _in_threads(lambda i: observe(coarse[i]), coarse.size, settings.threads, shown)
+        observations = {o.frequency: o for o in found}
+        for _ in range(FOLLOW_ROUNDS):
+            added = _followed_frequencies(sorted(observations.values(), key=lambda o: o.frequency))
+            if added.size == 0:
+                break
+            shown.update(shown.done, (shown.total or 0) + int(added.size))
+            for o in _in_threads(lambda i: observe(added[i]), added.size, settings.threads, shown):
+                observations[o.frequency] = o
+    observations = sorted(observations.values(), key=lambda o: o.frequency)
+    base = coarse
+    coarse = np.array([o.frequency for o in observations])
+    timing["ground"] = time.perf_counter() - t0
+    timing["observation_frequencies"] = int(coarse.size)
+    all_omega = np.concatenate([o.big_omega for o in observations])
 
     # 2. one table of rail receptances at the distinct axle distances
     t0 = time.perf_counter()
@@ -443,38 +566,41 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     timing["rail_receptances"] = time.perf_counter() - t0
     timing["rail_receptance_frequencies"] = int(table_frequency.size) if all_omega.size else 0
 
-    # 3. per coarse frequency: the ground at omega for all nodes and the quasi-static beta*
-    # (independent frequencies: threads, the engine releases the GIL), then forces and D_lm
-    t0 = time.perf_counter()
-
-    def ground(i):
-        # U (n_nodes + 1, n_y) [m^2/N], the last row at the quasi-static beta* = -omega/c
-        return _ground_displacement(tg, np.concatenate([node_sets[i][0], [TWO_PI * coarse[i] / c]]), y,
-                                    coarse[i], settings.ground_tolerance)
-
-    with progress.task("observation frequencies", total=int(coarse.size), unit="frequencies") as shown:
-        transfers = _in_threads(ground, coarse.size, settings.threads, shown)
-    t_ground = time.perf_counter() - t0
+    # 3. per coarse frequency: forces and D_lm
     t_force = t_sum = 0.0
     n_axles = positions.size
     D = np.zeros((coarse.size, y.size, n_axles, n_axles), dtype=complex)
-    u_qs = np.zeros((coarse.size, y.size), dtype=complex)
-    for i, (f, (beta_star, weight, big_omega)) in enumerate(zip(coarse, node_sets)):
-        U = transfers[i]
-        u_qs[i] = U[-1] / c                            # the quasi-static S per axle load
-        if beta_star.size == 0:
+    u_qs = np.array([o.u_qs for o in observations]).reshape(coarse.size, y.size)
+    # near and above the Rayleigh speed the quasi-static field radiates (the Mach cone): U at
+    # beta* = omega / c turns its phase with f at y, and one ground evaluation (one |beta*|)
+    # per frequency at the midpoints of the coarse intervals resolves it (mezher2016 at
+    # 83 m/s, 20 m: the quasi-static 20 Hz band 0.2 dB off at the coarse points alone)
+    qs_frequency = coarse
+    if speed >= SUBCRITICAL_FRACTION * slow and coarse.size > 1:
+        middle = np.sqrt(coarse[:-1] * coarse[1:])
+        with progress.task("quasi-static frequencies", total=int(middle.size), unit="frequencies") as shown:
+            extra = _in_threads(lambda i: _ground_displacement(tg, np.array([TWO_PI * middle[i] / c]), y, middle[i],
+                                                               settings.ground_tolerance)[0] / c,
+                                middle.size, settings.threads, shown)
+        qs_frequency = np.empty(coarse.size + middle.size)
+        qs_frequency[0::2], qs_frequency[1::2] = coarse, middle
+        merged = np.empty((qs_frequency.size, y.size), dtype=complex)
+        merged[0::2], merged[1::2] = u_qs, np.array(extra).reshape(middle.size, y.size)
+        u_qs = merged
+    for i, o in enumerate(observations):
+        if o.beta_star.size == 0:
             continue
         t0 = time.perf_counter()
-        Q = model.reduced_forces(big_omega, c, table_frequency, table)      # (n_nodes, M)
+        Q = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency, table)   # (n_nodes, M)
         t_force += time.perf_counter() - t0
         t0 = time.perf_counter()
-        psd = roughness.two_sided_psd(big_omega / (TWO_PI * c))
-        w = weight * psd / (TWO_PI * c ** 2)                                  # dn = d beta*/2pi
-        amp = np.abs(U[:-1]) ** 2 * w[:, None]                                # (n_nodes, n_y)
+        psd = roughness.two_sided_psd(o.big_omega / (TWO_PI * c))
+        w = o.weight * psd / (TWO_PI * c ** 2)                                # dn = d beta*/2pi
+        amp = np.abs(o.U) ** 2 * w[:, None]                                   # (n_nodes, n_y)
         for iy in range(y.size):                                              # D_lm, by BLAS
             D[i, iy] = (Q * amp[:, iy, None]).T @ np.conj(Q)
         t_sum += time.perf_counter() - t0
-    timing.update(ground=t_ground, forces=t_force, quadrature=t_sum)
+    timing.update(forces=t_force, quadrature=t_sum)
 
     # 4. fine frequency grid with the exact array factor
     t0 = time.perf_counter()
@@ -482,25 +608,52 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     # SUBDIVISIONS points in every coarse interval (the interpolated factors can vary sharply
     # there: the quasi-static |U|^2 passes through zero) and PHASE_POINTS per period of the
     # fastest array-factor phase
-    fine = np.exp(np.linspace(np.log(coarse[0]), np.log(coarse[-1]), (coarse.size - 1) * SUBDIVISIONS + 1))
+    fine = np.exp(np.linspace(np.log(base[0]), np.log(base[-1]), (base.size - 1) * SUBDIVISIONS + 1))
     fine = np.union1d(coarse, fine)
+    # ... and in the intervals split to follow a wave (the factors vary fastest there)
+    split = np.setdiff1d(coarse, base)
+    if split.size:
+        at = np.searchsorted(coarse, split)
+        lower = np.log(coarse[np.concatenate([at - 1, at])])
+        upper = np.log(coarse[np.concatenate([at, at + 1])])
+        steps = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)[1:-1]
+        fine = np.union1d(fine, np.exp(lower[:, None] + (upper - lower)[:, None] * steps[None, :]).ravel())
     if span > 0:
         step = c / (PHASE_POINTS * span)
         fine = np.union1d(fine, np.arange(coarse[0], coarse[-1], step))
-    x, xf = np.log(coarse), np.log(fine)
-    # cubic (4-point Lagrange) in ln f through the coarse points around each fine one (their
-    # spacing halves in the bands where the ground's waves beat); one set of weights per point
-    first, weights = _lagrange_stencils(x, xf)
     phases = np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)   # the exact array factor
     phase_qs = np.abs(phases @ loads) ** 2
     coherent, rest = _coherent_part(D)
-    dynamic = np.empty((y.size, fine.size))
-    quasi = np.empty((y.size, fine.size))
-    for iy in range(y.size):
+    x, xf, x_qs = np.log(coarse), np.log(fine), np.log(qs_frequency)
+    dynamic, quasi = _interpolated_spectra(x, xf, phases, phase_qs, coherent, rest, x_qs, u_qs)
+    # the same through every other coarse frequency (the ends kept): the interpolation's error
+    # estimate (predict: level_error)
+    every_other = np.unique(np.append(np.arange(0, coarse.size, 2), coarse.size - 1))
+    every_other_qs = np.unique(np.append(np.arange(0, qs_frequency.size, 2), qs_frequency.size - 1))
+    if every_other.size >= 2:
+        sparse = sum(_interpolated_spectra(x[every_other], xf, phases, phase_qs, coherent[every_other],
+                                           rest[every_other], x_qs[every_other_qs], u_qs[every_other_qs]))
+    else:
+        sparse = dynamic + quasi
+    timing["array_factor"] = time.perf_counter() - t0
+    return _SpectraResult(fine, dynamic, quasi, timing, sparse, _crossings(observations))
+
+
+def _interpolated_spectra(x, xf, phases, phase_qs, coherent, rest, x_qs, u_qs):
+    """Dynamic and quasi-static P_w (n_y, n_fine) on the fine grid ln f = xf from the factors at
+    the coarse ln f = x (the quasi-static S at ln f = x_qs): cubic (4-point Lagrange) in ln f
+    through the coarse points around each fine one, one set of weights per point; the array
+    factor ``phases`` (n_fine, M) exact."""
+    first, weights = _lagrange_stencils(x, xf)
+    first_qs, weights_qs = _lagrange_stencils(x_qs, xf)
+    n_y = u_qs.shape[1]
+    dynamic = np.empty((n_y, xf.size))
+    quasi = np.empty((n_y, xf.size))
+    for iy in range(n_y):
         # U itself, not log |U|^2: U passes through zero where the quasi-static basin at y
         # changes sign (at 60 m/s, 5 m near 2 Hz |U|^2 falls 30 dB and rises again within a
         # band), which a log cannot follow and a smooth complex U can
-        u = _interpolated(first, weights, u_qs[:, iy])
+        u = _interpolated(first_qs, weights_qs, u_qs[:, iy])
         quasi[iy] = np.abs(u) ** 2 * phase_qs
         # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
         # interpolated, the phases exact; per stencil, by matrix products
@@ -511,8 +664,36 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
             forms = np.stack([np.real(np.sum((pk @ rest[k + a, iy]) * np.conj(pk), axis=1))
                               for a in range(wk.shape[1])], axis=1)
             dynamic[iy, at] = np.abs(np.sum(q * pk, axis=1)) ** 2 + np.sum(wk * forms, axis=1)
-    timing["array_factor"] = time.perf_counter() - t0
-    return fine, dynamic.clip(min=0.0), quasi, timing
+    return dynamic.clip(min=0.0), quasi
+
+
+@dataclass(frozen=True)
+class _SpectraResult:
+    """What :func:`_spectra` computes: the fine frequency grid [Hz], dynamic and quasi-static
+    P_w (n_y, n_f) [m^2/Hz^2], a timing breakdown [s], the total P_w interpolated through
+    every other coarse frequency (the error estimate) and the undamped crossings (frequency
+    [Hz], wavenumber [rad/m]) of track-ground waves."""
+
+    frequency: np.ndarray
+    dynamic: np.ndarray
+    quasi: np.ndarray
+    timing: dict
+    sparse: np.ndarray
+    crossings: tuple
+
+
+def _crossings(observations) -> tuple:
+    """(frequency [Hz], wavenumber [rad/m]) where a track-ground wave crosses the real axis
+    between consecutive observation frequencies (its decay changes sign; linear in f)."""
+    found = []
+    for left, right in zip(observations[:-1], observations[1:]):
+        for wave in left.waves:
+            match = _counterpart(wave, right.waves)
+            if match is not None and np.sign(match.decay) != np.sign(wave.decay):
+                t = wave.decay / (wave.decay - match.decay)
+                found.append((float(left.frequency + t * (right.frequency - left.frequency)),
+                              float(wave.wavenumber + t * (match.wavenumber - wave.wavenumber))))
+    return tuple(found)
 
 
 def _rail_receptance_frequencies(omega, settings: _Settings) -> np.ndarray:
@@ -532,13 +713,100 @@ def _rail_receptance_table(model, omega, speed: float, settings: _Settings):
     return table_frequency, model.rail_receptance_table(table_frequency, speed, threads=settings.threads)
 
 
-def _ground_displacement(track_ground, beta_star, offsets, frequency: float, tolerance: float) -> np.ndarray:
+def _ground_displacement(track_ground, beta_star, offsets, frequency: float, tolerance: float,
+                         with_transfer: bool = False):
     """U = T_G H (n_beta, n_y) [m^2/N] at one observation frequency [Hz]: the ground surface at
     the offsets per unit rail force, for wavenumbers beta* [rad/m] of either sign. U is even
-    in beta* (track and ground are): one evaluation per distinct |beta*|."""
+    in beta* (track and ground are): one evaluation per distinct |beta*|. With
+    ``with_transfer``, (U, T_G (n_beta,)): the track-ground waves are found from T_G."""
     magnitude, index = np.unique(np.abs(beta_star), return_inverse=True)
     transfer, H = track_ground.ground_transfer(magnitude, offsets, frequency, tolerance=tolerance)
-    return (transfer[:, None] * H)[index.ravel()]
+    U = (transfer[:, None] * H)[index.ravel()]
+    return (U, transfer[index.ravel()]) if with_transfer else U
+
+
+@dataclass(frozen=True)
+class _Observation:
+    """One coarse observation frequency [Hz]: the beta* nodes [rad/m] where P_z > 0, their
+    weights [rad/m] and excitation frequencies Omega [rad/s], U at the nodes (n_nodes, n_y)
+    [m^2/N], the quasi-static S per axle load (n_y,) and the track-ground waves found."""
+
+    frequency: float
+    beta_star: np.ndarray
+    weight: np.ndarray
+    big_omega: np.ndarray
+    U: np.ndarray
+    u_qs: np.ndarray
+    waves: tuple
+
+
+def _track_ground_waves(track_ground, frequency: float, magnitude, transfer) -> list:
+    """The track-ground waves at ``frequency`` [Hz] (:mod:`railvib.prediction.track_waves`)
+    from T_G at the nodes' |beta*| [rad/m]: estimated from the samples of 1/T_G, refined by
+    exact evaluations of T_G (strip integrals at REFINE_TOLERANCE)."""
+    magnitude, first = np.unique(magnitude, return_index=True)
+    transfer = transfer[first]
+    usable = (magnitude > 0) & np.isfinite(transfer) & (transfer != 0)
+    roots, spacing = track_waves.candidates(magnitude[usable], 1.0 / transfer[usable])
+    if roots.size == 0:
+        return []
+
+    def inverse_transfer(beta):
+        transfer, _ = track_ground.ground_transfer(np.abs(beta), np.zeros(0), frequency,
+                                                   tolerance=track_waves.REFINE_TOLERANCE)
+        return 1.0 / transfer
+    return track_waves.refine(roots, spacing, inverse_transfer)
+
+
+#: Rounds of frequencies added to follow the narrow track-ground waves (each round splits
+#: every interval that still needs it; 8 rounds resolve a change 2^8 times finer than the
+#: coarse spacing).
+FOLLOW_ROUNDS = 8
+#: Between consecutive observation frequencies a narrow wave's half-width may change by at
+#: most this factor (as ln): the peak's contribution to D, ~ 1/|d|, then changes by < 22 %
+#: per interval and the cubic interpolation in ln f follows it.
+WIDTH_CHANGE = 0.2
+#: Intervals narrower than this (in ln f) are not split: where a wave crosses the real axis
+#: its half-width goes to zero and no spacing follows it (track_waves, UndampedWaveWarning).
+SMALLEST_INTERVAL = 2e-3
+
+
+def _followed_frequencies(observations) -> np.ndarray:
+    """Frequencies [Hz] to add, the geometric midpoints of the intervals between consecutive
+    observations across which a narrow wave cannot be followed: its half-width changes by
+    more than WIDTH_CHANGE (in ln), or it crosses the real axis (its decay changes sign)."""
+    added = []
+    for left, right in zip(observations[:-1], observations[1:]):
+        if np.log(right.frequency / left.frequency) < SMALLEST_INTERVAL:
+            continue
+        if _wave_changes(left.waves, right.waves) or _wave_changes(right.waves, left.waves):
+            added.append(np.sqrt(left.frequency * right.frequency))
+    return np.array(added)
+
+
+def _counterpart(wave, others):
+    """The wave among ``others`` (another frequency's) nearest ``wave`` in wavenumber, if within
+    a fifth of its wavenumber; else None."""
+    match = min(others, key=lambda o: abs(o.wavenumber - wave.wavenumber), default=None)
+    if match is None or abs(match.wavenumber - wave.wavenumber) > 0.2 * wave.wavenumber:
+        return None
+    return match
+
+
+def _wave_changes(waves, others) -> bool:
+    """True if a wave of ``waves`` crosses the real axis towards its counterpart among
+    ``others`` (the decay changes sign), or a narrow one's counterpart has a half-width that
+    differs by more than WIDTH_CHANGE in ln. (A wave without a counterpart is not followed:
+    it was not found at the other frequency, or it left the range.)"""
+    for wave in waves:
+        match = _counterpart(wave, others)
+        if match is None:
+            continue
+        if np.sign(match.decay) != np.sign(wave.decay):
+            return True
+        if wave.narrow and abs(np.log(match.width / wave.width)) > WIDTH_CHANGE:
+            return True
+    return False
 
 
 def _interpolated(first, weights, values) -> np.ndarray:
@@ -707,13 +975,14 @@ def predict(model: CoupledModel, speed: float, distances: ArrayLike, roughness: 
     warn_incomplete_coverage(coverage, bands, c, roughness)
     warn_receivers_on_track(y, 0.5 * model.track_ground.track.as_stack().contact_width)
     regime = speed_regime(ground, c)
-    frequency, dynamic, quasi, timing = _spectra(model, c, y, roughness, bands, settings,
-                                                 _slowest_wave_speed(ground))
+    spectra = _spectra(model, c, y, roughness, bands, settings, _slowest_wave_speed(ground))
+    frequency, dynamic, quasi, timing = spectra.frequency, spectra.dynamic, spectra.quasi, spectra.timing
     ground_table_cache.save()  # the k_G nodes this prediction added, for the next run
     total = dynamic + quasi
     energies = [_band_energy(frequency, part, bands) for part in (total, quasi, dynamic)]
     levels = [decibels(e / time, v0) for e in energies]
     exposures = [decibels(e / REFERENCE_TIME, v0) for e in energies]
+    error = _level_error(spectra, bands, energies[0], y)
     result = Prediction(band_centres=bands.centres, band_nominal=bands.nominal,
                         level_total=levels[0], level_quasistatic=levels[1], level_dynamic=levels[2],
                         exposure_total=exposures[0], exposure_quasistatic=exposures[1],
@@ -725,8 +994,60 @@ def predict(model: CoupledModel, speed: float, distances: ArrayLike, roughness: 
                         roughness_coverage=coverage,
                         critical_speed=_check_critical_speed(model.track_ground, c),
                         regime=regime.regime, slowest_wave_speed=regime.rayleigh_speed,
-                        slowest_shear_speed=regime.shear_speed)
+                        slowest_shear_speed=regime.shear_speed, level_error=error,
+                        undamped_waves=spectra.crossings)
     return (result, timing) if return_timing else result
+
+
+#: The level_error of a band is at least this [dB]: the accuracy of the default discretisation
+#: as validated against refined runs over every track preset, 25-83 m/s, 5-20 m, 1-80 Hz
+#: (bench/bench_convergence.py, docs/validation.md: at most 0.08 dB). What it covers, the
+#: estimate below cannot see: structure in frequency finer than the observation frequencies
+#: (the ground's waves beating at the farther receivers), the rail receptance table's
+#: interpolation (0.015 dB) and the beta* rule's (< 0.1 % on any peak it resolves).
+ERROR_FLOOR = 0.1
+#: The interpolation in frequency errs ~ h^p (cubic Lagrange: p = 4 where the factors are
+#: resolved; measured p ~ 2 where they are barely so): through every other coarse point
+#: 2^p times more, so the difference of the two is (2^p - 1) times the finer one's error. A
+#: third of the difference holds for any p >= 2.
+ERROR_FRACTION = 1.0 / 3.0
+
+
+def _level_error(spectra: _SpectraResult, bands, energy, y) -> np.ndarray:
+    """The estimated error of each band level [dB] (n_y, n_bands): ERROR_FRACTION of the change
+    when the factors are interpolated through every other coarse frequency only, at least
+    ERROR_FLOOR; infinite in a band that holds an undamped crossing of a track-ground wave
+    (with an UndampedWaveWarning: the band energy is unbounded there)."""
+    sparse = _band_energy(spectra.frequency, spectra.sparse, bands)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        change = np.abs(10.0 * np.log10(sparse / energy))
+    error = np.where(energy > 0, np.maximum(ERROR_FRACTION * change, ERROR_FLOOR), ERROR_FLOOR)
+    error = np.where(np.isfinite(error), error, np.inf)
+    total = spectra.dynamic + spectra.quasi
+    for f0, beta0 in spectra.crossings:
+        inside = np.flatnonzero((bands.lower_edges <= f0) & (f0 < bands.upper_edges))
+        if inside.size == 0:
+            continue
+        j = int(inside[0])
+        error[:, j] = np.inf
+        # near f0 the wave's contribution is ~ K / |f - f0|: K from the computed frequencies
+        # nearest on either side, and its integral grows by 2 K ln 10 per decade of resolution
+        f = spectra.frequency
+        sides = [np.flatnonzero(f < f0)[-1:], np.flatnonzero(f > f0)[:1]]
+        grow = np.zeros(y.size)
+        for side in sides:
+            if side.size:
+                k = int(side[0])
+                grow += 2.0 * (TWO_PI * f[k]) ** 2 * total[:, k] * abs(f[k] - f0) * np.log(10.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            per_decade = float(np.nanmax(10.0 * np.log10(1.0 + grow / energy[:, j])))
+        warnings.warn(f"a track-ground wave is undamped at {f0:.2f} Hz (wavenumber {beta0:.3f} rad/m): the "
+                      f"ground's stiffness under the track, taken on the centreline (docs/model.md, section 5), "
+                      f"is active there, so |U|^2 is not integrable and the {bands.nominal[j]:g} Hz band's energy "
+                      f"grows without bound as the frequencies around it are refined (by about {per_decade:.2f} dB "
+                      f"per decade of resolution); its level_error is inf", track_waves.UndampedWaveWarning,
+                      stacklevel=3)
+    return error
 
 
 def _checked_case(model, speed, distances, roughness, bands, *, centreline: bool = True):

@@ -201,6 +201,32 @@ class TrainModel:
         the band levels of a Mk 3 (25 and 60 m/s, 5-20 m) came within 0.054 dB (linear) and
         0.015 dB (cubic) of 320 points per decade. The band integrals average what is left.
         """
+        coupling, e = self._coupling(omega, speed, table_frequency, table_values)
+        return -e * _solve(coupling, np.conj(e))
+
+    def observation_forces(self, omega: ArrayLike, wavenumber: ArrayLike, speed: float, table_frequency: ArrayLike,
+                           table_values: ArrayLike) -> np.ndarray:
+        """The forces of a unit harmonic (A = 1) as the ground at a fixed point sees them, (n, M):
+        Q~_k with sum_l P_l(Omega) exp(-i beta* a_l) = sum_k Q~_k exp(i omega a_k / c), for
+        excitation frequencies Omega [rad/s] (any sign, non-zero) and the wavenumbers beta*
+        [rad/m] at which they are observed, omega = Omega - c beta* (docs/model.md, section 10).
+
+        With P = -C^-1 z, z_k = exp(i beta a_k), beta = Omega / c = beta* + omega / c:
+        Q~ = -conj(e*) o C^-T e*, e*_l = exp(-i beta* a_l). Unlike the reduced forces Q (whose
+        coupling terms keep exp(i Omega (a_k - a_l) / c), a phase that turns once per c /
+        |a_k - a_l| Hz: 1.3 Hz at 25 m/s across a Mk 3), Q~ varies with the observation
+        frequency only through C(Omega) and |U|^2: every fast phase along the train is in
+        exp(i omega a_k / c), which the spectra apply exactly. Table and interpolation as
+        :meth:`reduced_forces`.
+        """
+        beta = np.ascontiguousarray(wavenumber, dtype=float)
+        coupling, _ = self._coupling(omega, speed, table_frequency, table_values)
+        e = np.exp(-1j * beta[:, None] * self._positions[None, :])
+        return -np.conj(e) * _solve(np.swapaxes(coupling, 1, 2), e)
+
+    def _coupling(self, omega, speed, table_frequency, table_values):
+        """(C (n, M, M), exp(-i Omega a / c) (n, M)) at excitation frequencies Omega [rad/s],
+        assembled in the engine from the rail receptance table (see :meth:`reduced_forces`)."""
         omega = np.ascontiguousarray(omega, dtype=float)
         f = omega / TWO_PI
         blocks, start = [], 0
@@ -209,12 +235,11 @@ class TrainModel:
             start += vehicle.number_of_wheelsets
         with np.errstate(divide="ignore"):
             compliance = np.where(np.isinf(self._contact), 0.0, 1.0 / self._contact)
-        coupling, e = _core.coupling_matrices(
+        return _core.coupling_matrices(
             omega=omega, speed=float(speed), positions=self._positions, distance_index=self._distance_index,
             contact_compliance=compliance, blocks=blocks,
             table_frequency=np.ascontiguousarray(table_frequency, dtype=float),
             table=np.ascontiguousarray(table_values, dtype=complex))
-        return -e * _solve(coupling, np.conj(e))
 
     def predict(self, speed: float, distances: ArrayLike, roughness: RoughnessSpectrum, **options) -> Prediction:
         """Ground vibration at fixed points beside the track (paper Eq. 24-35):
