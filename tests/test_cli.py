@@ -325,3 +325,22 @@ def test_the_table_marks_bands_the_roughness_does_not_cover():
     assert rows[3].split()[-2:] == ["-inf", "none"] and rows[4].split()[-1] == "50%"
     assert rows[5].split()[-1] == "55.0"     # a band fully covered has no mark
     assert any(line.startswith("roughness: ") for line in rows)
+
+
+def test_the_table_shows_the_error_where_it_exceeds_the_validated_floor():
+    # level_error at the floor everywhere but one band (0.34 dB at one receiver) and one
+    # unbounded band: the column appears with those two marked; a prediction at the floor
+    # everywhere has no column.
+    from types import SimpleNamespace
+    from railvib.prediction.spectra import ERROR_FLOOR
+    centres = 10.0 ** (np.arange(0, 3) / 10)
+    levels = np.array([[60.0, 61.0, 62.0], [50.0, 51.0, 52.0]])
+    error = np.array([[ERROR_FLOOR, 0.34, np.inf], [ERROR_FLOOR, ERROR_FLOOR, np.inf]])
+    p = SimpleNamespace(band_centres=centres, level_total=levels, level_quasistatic=levels, level_dynamic=levels,
+                        passby_time=1.0, reference_velocity=1e-9, level_error=error)
+    rows = cli._level_table(p, 25.0, [5.0, 10.0]).splitlines()
+    assert rows[2].rstrip().endswith("error")
+    assert rows[3].split()[-1] == "50.0" and rows[4].split()[-1] == "+-0.34" and rows[5].split()[-1] == "unbounded"
+    assert any(line.startswith("error: ") for line in rows)
+    p.level_error = np.full(levels.shape, ERROR_FLOOR)
+    assert "error" not in cli._level_table(p, 25.0, [5.0, 10.0]).splitlines()[2]

@@ -194,3 +194,28 @@ def test_displacement_along_the_track_on_a_winkler_bed(tmp_path):
     # the line's grid spacing (<= half_length/100 = 0.2 m).
     assert abs(x[np.argmax(w)]) <= 0.2
     plotting.save(figure, tmp_path / "d.png")
+
+
+def test_the_level_error_is_written_inf_where_unbounded(tmp_path):
+    # CSV: a column, inf written as inf; JSON: null for inf, with the undamped waves; xarray:
+    # a variable (speed, receiver, band). A prediction-like object without it writes a blank.
+    import dataclasses
+
+    @dataclass(frozen=True)
+    class WithError(PredictionLike):
+        level_error: np.ndarray = None
+        undamped_waves: tuple = ()
+
+    base = prediction()
+    error = np.array([[0.1, 0.1, np.inf, 0.3], [0.1, 0.1, np.inf, 0.1]])
+    p = WithError(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base)}, level_error=error,
+                  undamped_waves=((1.62, 1.7),))
+    with results.write_csv(tmp_path / "l.csv", p).open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert [float(r["level_error [dB]"]) for r in rows[:4]] == [0.1, 0.1, np.inf, 0.3]
+    entry = results.results_document(p)["speeds"][0]
+    assert entry["level_error"][0] == [0.1, 0.1, None, 0.3] and entry["undamped_waves"] == [[1.62, 1.7]]
+    with results.write_csv(tmp_path / "m.csv", base).open() as stream:
+        assert next(csv.DictReader(stream))["level_error [dB]"] == ""
+    pytest.importorskip("xarray")
+    np.testing.assert_array_equal(results.to_xarray(p)["level_error"].values[0], error)

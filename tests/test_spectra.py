@@ -1,6 +1,8 @@
 """Fixed-point ground spectra (paper Eq. 24-35): the transform, the PSD factors, convergence
 of the automatic discretisation, the band levels and the input checks."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -378,3 +380,27 @@ def test_the_error_estimate_bounds_an_under_resolved_band():
     difference = np.abs(coarse.level_total - refined.level_total)
     assert np.any(coarse.level_error > sp.ERROR_FLOOR)
     assert np.all(difference <= coarse.level_error), (difference, coarse.level_error)
+
+
+@pytest.mark.parametrize("track,ground,speed,distance,bands", [
+    ("sheng2004_lighter", "sheng2004", 60.0, 20.0, (40.0, 40.0)),   # the ground's waves beat at 20 m
+    ("sheng2004_heavier", "sheng2004", 83.0, 10.0, (80.0, 80.0)),
+    ("mezher2016", "mezher2016", 83.0, 20.0, (20.0, 20.0)),          # supercritical: the Mach cone
+])
+def test_every_track_preset_converges_where_it_was_worst(track, ground, speed, distance, bands):
+    # The light version of bench/bench_convergence.py (every preset, 25/60/83 m/s, 5-20 m,
+    # 1-80 Hz): the band and receiver where each track was furthest from 4 x the beta* points
+    # and 4 x the observation frequencies (0.074, 0.074 and, before the quasi-static midpoints,
+    # 0.196 dB; now 0.014 dB for the soft soil); the slab's worst band is in
+    # test_the_slab_band_of_its_narrow_wave_converges_and_its_error_is_bounded. Bound 0.1 dB,
+    # the converged-to claim; and the level_error bounds the difference.
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                      rv.TrackGround(rv.presets.track(track), rv.presets.ground(ground)))
+    kw = dict(speed=speed, distances=[distance], roughness=rv.roughness.preset("combined_default"), bands=bands)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CriticalSpeedWarning)   # 83 m/s is near or above these critical speeds
+        default = m.predict(**kw)
+        refined = m.predict(quadrature_points=4 * sp.QUADRATURE_POINTS,
+                            frequencies_per_band=4 * sp.FREQUENCIES_PER_BAND, **kw)
+    difference = np.abs(default.level_total - refined.level_total)
+    assert difference.max() < 0.1 and np.all(difference <= default.level_error), (difference, default.level_error)

@@ -498,6 +498,12 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
 
     # coarse observation frequencies: log-spaced, covering every band's edges
     coarse = _observation_frequencies(bands, settings.frequencies_per_band, y_max, tg.ground)
+    if coarse.size > 1:
+        # one more point beyond each end, at the spacing there: the cubic stencils of the end
+        # bands are then as centred as those inside (a band requested alone, or the last of a
+        # set, was interpolated one-sidedly: the heavier track's 80 Hz band at 83 m/s, 10 m,
+        # 0.109 dB off 16 per band when asked alone, 0.079 as the last of 1-80 Hz; now 0.052)
+        coarse = np.concatenate([[coarse[0] ** 2 / coarse[1]], coarse, [coarse[-1] ** 2 / coarse[-2]]])
     ends = TWO_PI * c * np.array([n_lo, n_hi])
 
     def rule(f, waves=()):
@@ -649,21 +655,23 @@ def _interpolated_spectra(x, xf, phases, phase_qs, coherent, rest, x_qs, u_qs):
     n_y = u_qs.shape[1]
     dynamic = np.empty((n_y, xf.size))
     quasi = np.empty((n_y, xf.size))
+    # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
+    # interpolated, the phases exact; fine points in blocks of ~1e6 gathered entries of R
+    stencil = first[:, None] + np.arange(weights.shape[1])                     # (n_fine, p)
+    M = phases.shape[1]
+    block = max(1, int(1e6 // (stencil.shape[1] * M * M)))
     for iy in range(n_y):
         # U itself, not log |U|^2: U passes through zero where the quasi-static basin at y
         # changes sign (at 60 m/s, 5 m near 2 Hz |U|^2 falls 30 dB and rises again within a
         # band), which a log cannot follow and a smooth complex U can
         u = _interpolated(first_qs, weights_qs, u_qs[:, iy])
         quasi[iy] = np.abs(u) ** 2 * phase_qs
-        # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
-        # interpolated, the phases exact; per stencil, by matrix products
-        for k in np.unique(first):
-            at = np.flatnonzero(first == k)
-            pk, wk = phases[at], weights[at]
-            q = np.einsum("fa,al->fl", wk, coherent[k:k + wk.shape[1], iy])
-            forms = np.stack([np.real(np.sum((pk @ rest[k + a, iy]) * np.conj(pk), axis=1))
-                              for a in range(wk.shape[1])], axis=1)
-            dynamic[iy, at] = np.abs(np.sum(q * pk, axis=1)) ** 2 + np.sum(wk * forms, axis=1)
+        for start in range(0, xf.size, block):
+            at = slice(start, start + block)
+            ph, w, st = phases[at], weights[at], stencil[at]
+            q = np.einsum("fa,fal->fl", w, coherent[st, iy])
+            forms = np.einsum("fl,falm,fm->fa", ph, rest[st, iy], np.conj(ph)).real
+            dynamic[iy, at] = np.abs(np.sum(q * ph, axis=1)) ** 2 + np.sum(w * forms, axis=1)
     return dynamic.clip(min=0.0), quasi
 
 
@@ -762,7 +770,7 @@ def _track_ground_waves(track_ground, frequency: float, magnitude, transfer) -> 
 #: every interval that still needs it; 8 rounds resolve a change 2^8 times finer than the
 #: coarse spacing).
 FOLLOW_ROUNDS = 8
-#: Between consecutive observation frequencies a narrow wave's half-width may change by at
+#: Between consecutive observation frequencies a refined wave's half-width may change by at
 #: most this factor (as ln): the peak's contribution to D, ~ 1/|d|, then changes by < 22 %
 #: per interval and the cubic interpolation in ln f follows it.
 WIDTH_CHANGE = 0.2
@@ -774,7 +782,8 @@ SMALLEST_INTERVAL = 2e-3
 def _followed_frequencies(observations) -> np.ndarray:
     """Frequencies [Hz] to add, the geometric midpoints of the intervals between consecutive
     observations across which a narrow wave cannot be followed: its half-width changes by
-    more than WIDTH_CHANGE (in ln), or it crosses the real axis (its decay changes sign)."""
+    more than WIDTH_CHANGE (in ln, for the refined ones), or it crosses the real axis (its
+    decay changes sign)."""
     added = []
     for left, right in zip(observations[:-1], observations[1:]):
         if np.log(right.frequency / left.frequency) < SMALLEST_INTERVAL:
@@ -795,16 +804,17 @@ def _counterpart(wave, others):
 
 def _wave_changes(waves, others) -> bool:
     """True if a wave of ``waves`` crosses the real axis towards its counterpart among
-    ``others`` (the decay changes sign), or a narrow one's counterpart has a half-width that
-    differs by more than WIDTH_CHANGE in ln. (A wave without a counterpart is not followed:
-    it was not found at the other frequency, or it left the range.)"""
+    ``others`` (the decay changes sign), or a refined one's counterpart (narrower than half a
+    spacing: its width is exact, where the estimates of the wider ones scatter by ~10 %) has
+    a half-width that differs by more than WIDTH_CHANGE in ln. (A wave without a counterpart
+    is not followed: it was not found at the other frequency, or it left the range.)"""
     for wave in waves:
         match = _counterpart(wave, others)
         if match is None:
             continue
         if np.sign(match.decay) != np.sign(wave.decay):
             return True
-        if wave.narrow and abs(np.log(match.width / wave.width)) > WIDTH_CHANGE:
+        if wave.refined and abs(np.log(match.width / wave.width)) > WIDTH_CHANGE:
             return True
     return False
 

@@ -52,9 +52,11 @@ NARROW = 2.0
 CONSISTENT = 0.5
 #: Zeros are sought (and followed in frequency) up to this many node spacings wide.
 FOLLOWED = 4.0
-#: Zeros estimated narrower than this many node spacings are refined (the others, not narrow, are
-#: followed in frequency as estimated from the nodes).
-REFINED = NARROW
+#: Zeros estimated narrower than this many node spacings are refined; the others are taken as
+#: estimated from the nodes: from half a spacing on, the mean of two triples' roots is within
+#: a few per cent of the half-width (the slab at 59 Hz, 0.67 spacings: 0.7 % in a, 2.4 % in
+#: the width), where the mapped cells need ~10 %; at 0.16 spacings it was 12 % off in a.
+REFINED = 0.5
 #: Refinement stops when the zero moves by less than this fraction of its half-width: the
 #: mapped rule then puts the Lorentzian's centre within 1 % of its width (one or two steps: the
 #: quadratic through the nodes is already within a few per cent of the width).
@@ -80,7 +82,8 @@ class TrackWave:
     """A zero of 1/T_G at one frequency: beta_p = wavenumber + i decay [rad/m], wavenumber > 0.
 
     spacing [rad/m]: the ordinary rule's node spacing there. width = |decay| is the half-power
-    half-width of the |U|^2 peak; narrow: width below NARROW spacings (graded cells)."""
+    half-width of the |U|^2 peak; narrow: width below NARROW spacings (graded cells); refined:
+    below REFINED spacings (its width followed in frequency)."""
 
     wavenumber: float
     decay: float
@@ -93,6 +96,12 @@ class TrackWave:
     @property
     def narrow(self) -> bool:
         return self.width < NARROW * self.spacing
+
+    @property
+    def refined(self) -> bool:
+        """Narrower than REFINED spacings: refined by exact evaluations (the others are the
+        estimate from the nodes, a few per cent of a spacing off)."""
+        return self.width < REFINED * self.spacing
 
 
 def _nearest_root(x0, x1, x2, g0, g1, g2):
@@ -149,7 +158,7 @@ def candidates(beta: np.ndarray, inverse_transfer: np.ndarray) -> tuple[np.ndarr
 def refine(roots: np.ndarray, spacing: np.ndarray,
            evaluate: Callable[[np.ndarray], np.ndarray]) -> list[TrackWave]:
     """The zeros of 1/T_G (estimated by :func:`candidates`) as TrackWaves: those narrower than
-    REFINED spacings refined, each step a quadratic through a and a +- step, the step the
+    REFINED spacings refined (the others as estimated), each step a quadratic through a and a +- step, the step the
     current half-width (at least FLOOR, at most one spacing), all zeros in one batched
     ``evaluate(beta) -> 1/T_G``; kept if their last step moved them by less than
     ROOT_TOLERANCE of max(half-width, FLOOR), within FOLLOWED spacings of the real axis and
@@ -157,7 +166,7 @@ def refine(roots: np.ndarray, spacing: np.ndarray,
     roots = np.asarray(roots, dtype=complex).copy()
     start = roots.copy()
     active = np.ones(roots.size, dtype=bool)
-    # the wide ones as estimated: they are only followed (for a change of sign of the decay)
+    # the wider ones as estimated (see REFINED)
     done = np.abs(roots.imag) >= REFINED * spacing
     for _ in range(MAX_STEPS):
         live = np.flatnonzero(active & ~done)
