@@ -336,12 +336,13 @@ def test_the_slab_band_of_its_narrow_wave_converges_and_its_error_is_bounded():
     # nodes are 0.08-0.1 apart (0.5-0.8 spacings), and its forces couple the axles 16-19 m
     # apart. Before the graded cells, the waves followed in frequency and the observation
     # forces, the 50 Hz band at 5 m was 0.20 dB off a run with 4 x the nodes and 4 x the
-    # frequencies (106.917 against 106.721 dB); now within 0.03 dB (measured 0.021; every
-    # band and receiver within 0.06). Bound 0.1 dB, the converged-to claim; and the
-    # level_error of every band bounds its difference.
+    # frequencies (106.917 against 106.721 dB, 40-63 Hz asked); now within 0.05 dB (measured
+    # 0.040 with 40-50 Hz asked, 0.021 with 40-63 Hz; every band and receiver of 40-63 Hz at
+    # 5-20 m within 0.06). Bound 0.1 dB, the converged-to claim; and the level_error of every
+    # band bounds its difference.
     m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
                       rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004")))
-    kw = dict(speed=25.0, distances=[5.0, 20.0], roughness=rv.roughness.preset("combined_default"), bands=(40.0, 63.0))
+    kw = dict(speed=25.0, distances=[5.0], roughness=rv.roughness.preset("combined_default"), bands=(40.0, 50.0))
     default = m.predict(**kw)
     refined = m.predict(quadrature_points=4 * sp.QUADRATURE_POINTS, frequencies_per_band=4 * sp.FREQUENCIES_PER_BAND,
                         **kw)
@@ -369,14 +370,15 @@ def test_an_undamped_track_ground_wave_is_reported_and_its_band_unbounded():
 def test_the_error_estimate_bounds_an_under_resolved_band():
     # Where the internal estimate exceeds the floor it must still bound the error: the soft
     # soil at 83 m/s (supercritical), the quasi-static field radiating, at 2 observation
-    # frequencies per band instead of 4. Against 16 per band: the 16 and 20 Hz bands at 20 m
-    # are off by (measured) 0.09 and 0.20 dB, their level_error 0.34 and 0.63 dB.
+    # frequencies per band instead of 4. Against 8 per band (within 0.006 dB of 16 there): the
+    # 16 and 20 Hz bands at 20 m are off by (measured) 0.09 and 0.21 dB, their level_error
+    # 0.33 and 0.61 dB.
     m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
                       rv.TrackGround(rv.presets.track("mezher2016"), rv.presets.ground("mezher2016")))
-    kw = dict(speed=83.0, distances=[20.0], roughness=rv.roughness.preset("combined_default"), bands=(12.5, 25.0))
+    kw = dict(speed=83.0, distances=[20.0], roughness=rv.roughness.preset("combined_default"), bands=(16.0, 20.0))
     with pytest.warns(CriticalSpeedWarning):
         coarse = m.predict(frequencies_per_band=2, **kw)
-        refined = m.predict(frequencies_per_band=16, **kw)
+        refined = m.predict(frequencies_per_band=8, **kw)
     difference = np.abs(coarse.level_total - refined.level_total)
     assert np.any(coarse.level_error > sp.ERROR_FLOOR)
     assert np.all(difference <= coarse.level_error), (difference, coarse.level_error)

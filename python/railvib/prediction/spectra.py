@@ -992,7 +992,7 @@ def predict(model: CoupledModel, speed: float, distances: ArrayLike, roughness: 
     energies = [_band_energy(frequency, part, bands) for part in (total, quasi, dynamic)]
     levels = [decibels(e / time, v0) for e in energies]
     exposures = [decibels(e / REFERENCE_TIME, v0) for e in energies]
-    error = _level_error(spectra, bands, energies[0], y)
+    error = _level_error(spectra, bands, energies[0])
     result = Prediction(band_centres=bands.centres, band_nominal=bands.nominal,
                         level_total=levels[0], level_quasistatic=levels[1], level_dynamic=levels[2],
                         exposure_total=exposures[0], exposure_quasistatic=exposures[1],
@@ -1023,7 +1023,7 @@ ERROR_FLOOR = 0.1
 ERROR_FRACTION = 1.0 / 3.0
 
 
-def _level_error(spectra: _SpectraResult, bands, energy, y) -> np.ndarray:
+def _level_error(spectra: _SpectraResult, bands, energy) -> np.ndarray:
     """The estimated error of each band level [dB] (n_y, n_bands): ERROR_FRACTION of the change
     when the factors are interpolated through every other coarse frequency only, at least
     ERROR_FLOOR; infinite in a band that holds an undamped crossing of a track-ground wave
@@ -1033,29 +1033,17 @@ def _level_error(spectra: _SpectraResult, bands, energy, y) -> np.ndarray:
         change = np.abs(10.0 * np.log10(sparse / energy))
     error = np.where(energy > 0, np.maximum(ERROR_FRACTION * change, ERROR_FLOOR), ERROR_FLOOR)
     error = np.where(np.isfinite(error), error, np.inf)
-    total = spectra.dynamic + spectra.quasi
     for f0, beta0 in spectra.crossings:
         inside = np.flatnonzero((bands.lower_edges <= f0) & (f0 < bands.upper_edges))
         if inside.size == 0:
             continue
         j = int(inside[0])
         error[:, j] = np.inf
-        # near f0 the wave's contribution is ~ K / |f - f0|: K from the computed frequencies
-        # nearest on either side, and its integral grows by 2 K ln 10 per decade of resolution
-        f = spectra.frequency
-        sides = [np.flatnonzero(f < f0)[-1:], np.flatnonzero(f > f0)[:1]]
-        grow = np.zeros(y.size)
-        for side in sides:
-            if side.size:
-                k = int(side[0])
-                grow += 2.0 * (TWO_PI * f[k]) ** 2 * total[:, k] * abs(f[k] - f0) * np.log(10.0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            per_decade = float(np.nanmax(10.0 * np.log10(1.0 + grow / energy[:, j])))
         warnings.warn(f"a track-ground wave is undamped at {f0:.2f} Hz (wavenumber {beta0:.3f} rad/m): the "
-                      f"ground's stiffness under the track, taken on the centreline (docs/model.md, section 5), "
+                      f"ground's stiffness under the track, taken on the centreline (docs/model.md, section 11), "
                       f"is active there, so |U|^2 is not integrable and the {bands.nominal[j]:g} Hz band's energy "
-                      f"grows without bound as the frequencies around it are refined (by about {per_decade:.2f} dB "
-                      f"per decade of resolution); its level_error is inf", track_waves.UndampedWaveWarning,
+                      f"is unbounded in the model (it grows logarithmically as the frequencies around "
+                      f"{f0:.2f} Hz are refined); its level_error is inf", track_waves.UndampedWaveWarning,
                       stacklevel=3)
     return error
 
