@@ -38,7 +38,9 @@ def paper_run(tmp_path_factory):
         kept[int(title.split(":")[0].split()[1])] = (figure, frequency)
         return figure
 
-    with pytest.MonkeyPatch.context() as patch:
+    # Fig. 16 has the slab at 25 m/s to 100 Hz: its wave is undamped at 86.7 Hz, the 80 Hz
+    # band's energy unbounded in the model (docs/model.md, section 11), and that is said
+    with pytest.MonkeyPatch.context() as patch, pytest.warns(rv.UndampedWaveWarning, match="86.7"):
         patch.setattr(paper, "_figure", keep)
         written = rv.reproduce_paper(out, quick=True, figures=[2, 16])
     return out, written, kept

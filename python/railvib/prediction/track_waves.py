@@ -22,15 +22,19 @@ its node spacing, 16 % at half of it, and by < 0.1 % from twice the spacing on).
 How they are found. 1/T_G is smooth on the real axis even where |U|^2 has a peak far
 narrower than the node spacing, so its samples at the nodes of the ordinary rule give the
 zero: a quadratic through three consecutive nodes, solved for the root nearest its middle
-node (:func:`candidates`), then refined by fitting quadratics through new real points
-around the estimate (a, a +- max(|d|, ...)), evaluated exactly (:func:`refine`). Zeros
-whose half-width is below ``narrow`` node spacings are narrow: the prediction puts graded
-cells across them (:func:`graded_edges`) and integrates each cell with the substitution
-beta = a + |d| tan(theta) (:func:`mapped_gauss_2`), under which the Lorentzian is constant,
-so the rule is exact for it and only the slowly varying residue is sampled.
+node, taken where two consecutive triples agree on it (:func:`candidates`); those narrower
+than REFINED spacings then refined by fitting quadratics through new real points around the
+estimate (a, a +- |d|), evaluated exactly (:func:`refine`). Zeros whose half-width is below
+NARROW node spacings are narrow: the prediction puts graded cells across them
+(:func:`graded_edges`) and integrates each cell with the substitution beta = a + |d|
+tan(theta) (:func:`mapped_gauss_2`), under which the Lorentzian is constant, so the rule is
+exact for it and only the slowly varying residue is sampled. (These are the damped system's
+complex roots wherever they lie; the undamped dispersion curves of
+:mod:`railvib.track.critical_speed` hold only the trapped waves, beta > k_0, and the slab's
+wave at 86 Hz, 1.7 rad/m, 320 m/s, radiates.)
 
 A damped, passive track on a passive ground has |d| > 0 at every real frequency. The
-centreline compatibility of the model (docs/model.md, section 5) is not passive everywhere:
+centreline compatibility of the model (docs/model.md, section 11) is not passive everywhere:
 Im k_G = Im (1 / H(beta, 0, omega)) < 0 at some (beta, omega), and a lightly damped track
 wave can then cross the real axis (d changes sign) at a frequency f_0, where |U|^2 ~
 1/(beta - a)^2 is not integrable and the band energy diverges like the integral of
@@ -211,7 +215,8 @@ def graded_edges(wave: TrackWave, cell: float) -> np.ndarray:
 GAUSS_2 = 1.0 / np.sqrt(3.0)
 
 
-def mapped_gauss_2(lower: np.ndarray, upper: np.ndarray, centre: np.ndarray, width: np.ndarray):
+def mapped_gauss_2(lower: np.ndarray, upper: np.ndarray, centre: np.ndarray,
+                   width: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Two-point Gauss nodes and weights on cells [lower, upper] under beta = centre + width
     tan(theta): the Lorentzian width / ((beta - centre)^2 + width^2) becomes 1 in theta, so the
     rule integrates it exactly on every cell. Returns (nodes (n, 2), weights (n, 2))."""
