@@ -54,8 +54,13 @@ import numpy as np
 NARROW = 2.0
 #: Two consecutive triples of nodes must agree on a zero within this many node spacings.
 CONSISTENT = 0.5
-#: Zeros are sought (and followed in frequency) up to this many node spacings wide.
+#: Zeros are sought (and followed in frequency) up to this many node spacings wide, or this
+#: fraction of their wavenumber if that is more: with many nodes (a refined run) a wave is
+#: wide in spacings long before it is a weak one, and it must still be followed to see where
+#: it crosses the real axis (the slab's wave is 1-4 % of its wavenumber wide at 70-90 Hz; at
+#: the default 48 points, 4 spacings are ~8 % of k_s).
 FOLLOWED = 4.0
+FOLLOWED_FRACTION = 0.05
 #: Zeros estimated narrower than this many node spacings are refined; the others are taken as
 #: estimated from the nodes: from half a spacing on, the mean of two triples' roots is within
 #: a few per cent of the half-width (the slab at 59 Hz, 0.67 spacings: 0.7 % in a, 2.4 % in
@@ -67,9 +72,11 @@ REFINED = 0.5
 ROOT_TOLERANCE = 1e-2
 #: At most this many refinement steps (each one batched evaluation of 1/T_G).
 MAX_STEPS = 4
-#: The smallest refinement step and half-width resolved, in node spacings: below it the
-#: zero's position is limited by the accuracy of 1/T_G (evaluated at REFINE_TOLERANCE).
+#: The smallest refinement step and half-width resolved, in node spacings (and at least
+#: FLOOR_FRACTION of the wavenumber): below it the zero's position is limited by the accuracy
+#: of 1/T_G (evaluated at REFINE_TOLERANCE, ~1e-7 of the wavenumber).
 FLOOR = 1e-3
+FLOOR_FRACTION = 1e-5
 #: Relative accuracy of the strip integrals behind 1/T_G in the refinement steps.
 REFINE_TOLERANCE = 1e-7
 #: The graded cells extend this many ordinary cell widths either side of the wave.
@@ -123,12 +130,17 @@ def _nearest_root(x0, x1, x2, g0, g1, g2):
     return x1 + t
 
 
+def _followed(wavenumber, spacing):
+    """The widest zero sought at ``wavenumber`` with nodes ``spacing`` apart [rad/m]."""
+    return np.maximum(FOLLOWED * spacing, FOLLOWED_FRACTION * np.abs(wavenumber))
+
+
 def candidates(beta: np.ndarray, inverse_transfer: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Estimated zeros of 1/T_G from its samples at increasing wavenumbers beta [rad/m] (> 0):
     (roots (complex), local node spacing). Each triple of consecutive nodes gives the root of
     its quadratic nearest its middle node; a zero is taken where two consecutive triples agree
     on it within CONSISTENT spacings, its real part within their four nodes and its imaginary
-    part below FOLLOWED spacings: near an isolated zero 1/T_G is nearly linear and every
+    part below FOLLOWED spacings (or FOLLOWED_FRACTION of its real part): near an isolated zero 1/T_G is nearly linear and every
     triple sees the same root, where a weak dip of |1/T_G| (no resonance: |1/T_G| falls by
     a fraction only, over a few spacings) gives roots that scatter. One per zero (the pair
     whose middle nodes are nearest)."""
@@ -141,7 +153,7 @@ def candidates(beta: np.ndarray, inverse_transfer: np.ndarray) -> tuple[np.ndarr
     h = 0.5 * (spacing[:-1] + spacing[1:])
     with np.errstate(invalid="ignore"):
         keep = (np.isfinite(a) & np.isfinite(b) & (np.abs(a - b) < CONSISTENT * h)
-                & (a.real >= x0[:-1]) & (a.real <= x2[1:]) & (np.abs(a.imag) < FOLLOWED * h))
+                & (a.real >= x0[:-1]) & (a.real <= x2[1:]) & (np.abs(a.imag) < _followed(a.real, h)))
     roots, h, middle = (0.5 * (a + b))[keep], h[keep], (0.5 * (x1[:-1] + x1[1:]))[keep]
     if roots.size == 0:
         return roots, h
@@ -162,11 +174,11 @@ def candidates(beta: np.ndarray, inverse_transfer: np.ndarray) -> tuple[np.ndarr
 def refine(roots: np.ndarray, spacing: np.ndarray,
            evaluate: Callable[[np.ndarray], np.ndarray]) -> list[TrackWave]:
     """The zeros of 1/T_G (estimated by :func:`candidates`) as TrackWaves: those narrower than
-    REFINED spacings refined (the others as estimated), each step a quadratic through a and a +- step, the step the
-    current half-width (at least FLOOR, at most one spacing), all zeros in one batched
-    ``evaluate(beta) -> 1/T_G``; kept if their last step moved them by less than
-    ROOT_TOLERANCE of max(half-width, FLOOR), within FOLLOWED spacings of the real axis and
-    within two spacings of where they were first seen. The wider ones as estimated."""
+    REFINED spacings refined (the others as estimated), each step a quadratic through a and
+    a +- step, the step the current half-width (at least FLOOR, at most one spacing), all
+    zeros in one batched ``evaluate(beta) -> 1/T_G``; kept if their last step moved them by less than
+    ROOT_TOLERANCE of max(half-width, FLOOR), as near the real axis as :func:`candidates`
+    seeks them and within two spacings of where they were first seen."""
     roots = np.asarray(roots, dtype=complex).copy()
     start = roots.copy()
     active = np.ones(roots.size, dtype=bool)
@@ -177,7 +189,7 @@ def refine(roots: np.ndarray, spacing: np.ndarray,
         if live.size == 0:
             break
         a = roots[live].real
-        floor = FLOOR * spacing[live]
+        floor = np.maximum(FLOOR * spacing[live], FLOOR_FRACTION * np.abs(a))
         step = np.clip(np.abs(roots[live].imag), floor, spacing[live])
         points = np.stack([a - step, a, a + step], axis=1)
         values = evaluate(points.ravel()).reshape(points.shape)
@@ -185,7 +197,7 @@ def refine(roots: np.ndarray, spacing: np.ndarray,
         moved = np.abs(new - roots[live])
         roots[live] = new
         lost = (~np.isfinite(new) | (new.real <= 0) | (np.abs(new - start[live]) > 2.0 * spacing[live])
-                | (np.abs(new.imag) > FOLLOWED * spacing[live]))
+                | (np.abs(new.imag) > _followed(new.real, spacing[live])))
         active[live[lost]] = False
         settled = ~lost & (moved <= ROOT_TOLERANCE * np.maximum(np.abs(new.imag), floor))
         done[live[settled]] = True
