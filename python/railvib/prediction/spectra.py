@@ -577,19 +577,24 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     n_axles = positions.size
     D = np.zeros((coarse.size, y.size, n_axles, n_axles), dtype=complex)
     u_qs = np.array([o.u_qs for o in observations]).reshape(coarse.size, y.size)
+    # the quasi-static U without the two points beyond the ends: where it is evanescent it
+    # falls like exp(-2 pi f y / c) (at 60 m/s, 10 m, by 40 dB across the 31.5 Hz band), and a
+    # stencil reaching beyond the band spans more of that than the cubic follows (the 31.5 Hz
+    # quasi-static level 0.7 dB off with them, 0.03 without)
+    qs_frequency, u_qs = coarse[1:-1], u_qs[1:-1]
     # near and above the Rayleigh speed the quasi-static field radiates (the Mach cone): U at
     # beta* = omega / c turns its phase with f at y, and one ground evaluation (one |beta*|)
     # per frequency at the midpoints of the coarse intervals resolves it (mezher2016 at
     # 83 m/s, 20 m: the quasi-static 20 Hz band 0.2 dB off at the coarse points alone)
-    qs_frequency = coarse
-    if speed >= SUBCRITICAL_FRACTION * slow and coarse.size > 1:
-        middle = np.sqrt(coarse[:-1] * coarse[1:])
+    if speed >= SUBCRITICAL_FRACTION * slow and qs_frequency.size > 1:
+        middle = np.sqrt(qs_frequency[:-1] * qs_frequency[1:])
         with progress.task("quasi-static frequencies", total=int(middle.size), unit="frequencies") as shown:
             extra = _in_threads(lambda i: _ground_displacement(tg, np.array([TWO_PI * middle[i] / c]), y, middle[i],
                                                                settings.ground_tolerance)[0] / c,
                                 middle.size, settings.threads, shown)
-        qs_frequency = np.empty(coarse.size + middle.size)
-        qs_frequency[0::2], qs_frequency[1::2] = coarse, middle
+        merged_frequency = np.empty(qs_frequency.size + middle.size)
+        merged_frequency[0::2], merged_frequency[1::2] = qs_frequency, middle
+        qs_frequency = merged_frequency
         merged = np.empty((qs_frequency.size, y.size), dtype=complex)
         merged[0::2], merged[1::2] = u_qs, np.array(extra).reshape(middle.size, y.size)
         u_qs = merged
