@@ -9,10 +9,13 @@ the tabulated k_G of the layered ground (built once per run, shared by the track
 railvib disagrees with the paper the test pins railvib's result and says why.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 
 import railvib as rv
+from railvib.prediction.track_waves import UndampedWaveWarning
 
 TOLERANCE = 1e-3   # rail receptances to 1e-3 of the largest: 0.01 dB, far below the features checked
 
@@ -478,15 +481,23 @@ def test_tracks_in_the_upper_range_at_10_m(rough):
     # heavier +3.4 to +7.5 dB at 40-80 Hz. The orderings are the paper's; the thresholds (5 dB,
     # -3.5 to -1.5 dB, 9 dB, 2 dB) are set from railvib's own values of 2026-12-16 (the paper
     # gives no numbers here).
-    p = {t: _mk3(t).predict(speed=60.0, distances=[10.0], roughness=rough,
-                            bands=rv.ThirdOctaveBands(20.0, 100.0)).level_total[0]
-         for t in ("sheng2004_lighter", "sheng2004_heavier", "sheng2004_slab")}
+    # The slab's track-ground wave is undamped at 86.7 Hz in the model (the centreline k_G is
+    # active there, docs/model.md, section 11): its 80 Hz band is unbounded (level_error inf,
+    # an UndampedWaveWarning), so the comparisons with the slab leave that band out.
+    p = {}
+    for t in ("sheng2004_lighter", "sheng2004_heavier", "sheng2004_slab"):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UndampedWaveWarning)
+            p[t] = _mk3(t).predict(speed=60.0, distances=[10.0], roughness=rough,
+                                   bands=rv.ThirdOctaveBands(20.0, 100.0)).level_total[0]
+        assert any(issubclass(w.category, UndampedWaveWarning) for w in caught) == (t == "sheng2004_slab"), t
     b = rv.ThirdOctaveBands(20.0, 100.0).nominal
+    bounded = b != 80.0
     hl = p["sheng2004_heavier"] - p["sheng2004_lighter"]
     upper = b <= 80.0
     assert np.all(hl[upper] < 0.0) and np.all(hl[upper] > -5.0) and -3.5 < hl[upper].mean() < -1.5
-    high = b >= 40.0
+    high = (b >= 40.0) & bounded
     spread = np.ptp(np.vstack([v[high] for v in p.values()]), axis=0)
     assert np.all(spread < 9.0), spread
-    sh = (p["sheng2004_slab"] - p["sheng2004_heavier"])[(b >= 40.0) & (b <= 80.0)]
+    sh = (p["sheng2004_slab"] - p["sheng2004_heavier"])[(b >= 40.0) & (b <= 80.0) & bounded]
     assert np.all(sh > 2.0), sh
