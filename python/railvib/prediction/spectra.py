@@ -62,7 +62,8 @@ How the integral is evaluated (all choices automatic, each checked by refinement
 3. Observation frequencies: the smooth ground and force factors
    ``D_lm = (1/2pi) int |U|^2 Q~_l Q~_m^* P_z d beta* / c^2`` and the quasi-static |U|^2 are
    computed at ``frequencies_per_band`` log-spaced points per band (twice as many where the
-   ground's waves beat at the farthest receiver, :func:`_observation_frequencies`) and
+   ground's waves beat at the farthest receiver, :func:`_observation_frequencies`; one more
+   beyond each end, for D only) and
    interpolated, cubic in ln f: D as its coherent part q q^H (q the dominant eigenvector,
    scaled) plus the rest R (:func:`_coherent_part` says why), the quasi-static part as the
    complex U. The contribution of a narrow wave to D goes as 1/|d(f)|: where |d| changes by
@@ -1019,7 +1020,7 @@ def predict(model: CoupledModel, speed: float, distances: ArrayLike, roughness: 
 #: (bench/bench_convergence.py, docs/validation.md: at most 0.08 dB). What it covers, the
 #: estimate below cannot see: structure in frequency finer than the observation frequencies
 #: (the ground's waves beating at the farther receivers), the rail receptance table's
-#: interpolation (0.015 dB) and the beta* rule's (< 0.1 % on any peak it resolves).
+#: interpolation (0.02 dB) and the beta* rule's (< 0.1 % on any peak it resolves).
 ERROR_FLOOR = 0.1
 #: The interpolation in frequency errs ~ h^p (cubic Lagrange: p = 4 where the factors are
 #: resolved; measured p ~ 2 where they are barely so): through every other coarse point
