@@ -9,6 +9,8 @@ the tabulated k_G of the layered ground (built once per run, shared by the track
 railvib disagrees with the paper the test pins railvib's result and says why.
 """
 
+import contextlib
+
 import numpy as np
 import pytest
 
@@ -473,14 +475,20 @@ def test_tracks_in_the_upper_range_at_10_m(rough):
     # level in the upper frequency range"; "for frequencies higher than 40 Hz, the response
     # levels for the three tracks are close to each other"; the slab "may raise the level due
     # to the increased dynamic wheel-rail forces" at high frequency. railvib, 60 m/s, 10 m,
-    # 20-80 Hz: heavier minus lighter -1.0 to -4.3 dB (mean -2.6); at 40-100 Hz the three
-    # totals lie within 7.5 dB (63 Hz: slab 109.6, lighter 104.6, heavier 102.1 dB); slab minus
-    # heavier +3.4 to +7.5 dB at 40-80 Hz. The orderings are the paper's; the thresholds (5 dB,
+    # 20-80 Hz: heavier minus lighter -1.1 to -4.4 dB (mean -2.8); at 40-100 Hz the three
+    # totals lie within 7.8 dB (63 Hz: slab 109.9, lighter 104.6, heavier 102.1 dB); slab minus
+    # heavier +2.9 to +7.7 dB at 40-80 Hz. The orderings are the paper's; the thresholds (5 dB,
     # -3.5 to -1.5 dB, 9 dB, 2 dB) are set from railvib's own values of 2026-12-16 (the paper
-    # gives no numbers here).
-    p = {t: _mk3(t).predict(speed=60.0, distances=[10.0], roughness=rough,
-                            bands=rv.ThirdOctaveBands(20.0, 100.0)).level_total[0]
-         for t in ("sheng2004_lighter", "sheng2004_heavier", "sheng2004_slab")}
+    # gives no numbers here; the figures moved by up to 0.5 dB with the track-wave rule, the
+    # slab's most).
+    # (the slab's wave is undamped at 86.7 Hz, its 80 Hz band unbounded in the model:
+    # docs/model.md, section 11; the band's level is that of the default discretisation)
+    p = {}
+    for t in ("sheng2004_lighter", "sheng2004_heavier", "sheng2004_slab"):
+        with (pytest.warns(rv.UndampedWaveWarning, match="86.7") if t == "sheng2004_slab"
+              else contextlib.nullcontext()):
+            p[t] = _mk3(t).predict(speed=60.0, distances=[10.0], roughness=rough,
+                                   bands=rv.ThirdOctaveBands(20.0, 100.0)).level_total[0]
     b = rv.ThirdOctaveBands(20.0, 100.0).nominal
     hl = p["sheng2004_heavier"] - p["sheng2004_lighter"]
     upper = b <= 80.0
