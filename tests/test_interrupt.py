@@ -38,13 +38,16 @@ STOP_BOUND = 10.0
 #: When the interrupt is sent [s] after the computation began: the engine is busy by then.
 SEND_AFTER = 3.0
 
+#: A prediction that outlasts SEND_AFTER on an idle machine: a fresh k_G table (the cache is off)
+#: and the bands to 250 Hz (to 80 Hz, since the engine's speed-ups, it could end in under 3 s).
 PREDICT = textwrap.dedent("""
     import sys, railvib as rv
     model = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
                           rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004")))
     print("started", flush=True)
     try:
-        model.predict(speed=60.0, distances=[5.0, 10.0, 20.0], roughness=rv.roughness.preset("combined_default"))
+        model.predict(speed=60.0, distances=[5.0, 10.0, 20.0], roughness=rv.roughness.preset("combined_default"),
+                      bands=(1, 250))
     except KeyboardInterrupt:
         print("KeyboardInterrupt", flush=True)
         sys.exit(7)
