@@ -129,3 +129,20 @@ def test_concurrent_writers_leave_a_whole_file_that_loads_unchanged(folder):
         assert int(data["blocks"]) == loaded.block_count
     fresh = under_track._shared_table.__wrapped__(ground, 1.35, 1e-5, 1.025, 1.0 + 0.1 / 12)
     assert np.array_equal(loaded.stiffness(beta=beta, omega=omega), fresh.stiffness(beta=beta, omega=omega))
+
+
+def test_the_nodes_a_process_built_never_fall_when_a_table_is_let_go(monkeypatch):
+    from railvib.ground import table_cache
+
+    class Built:                                   # a table with a fixed count of nodes built
+        def __init__(self, nodes):
+            self.nodes_built = nodes
+
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", "off")
+    monkeypatch.setattr(table_cache, "_TABLES", {})
+    monkeypatch.setattr(table_cache, "_RELEASED", [0])
+    monkeypatch.setattr(table_cache, "_LOADED", [0])
+    for k in range(table_cache.MAX_TABLES + 3):    # 3 tables let go on the way
+        table_cache.attach(Built(10), f"table-{k}")
+    assert len(table_cache._TABLES) == table_cache.MAX_TABLES
+    assert table_cache.nodes_built() == 10 * (table_cache.MAX_TABLES + 3)

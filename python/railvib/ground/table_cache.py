@@ -97,17 +97,21 @@ def attach(table, name: str) -> None:
     while len(_TABLES) > MAX_TABLES:
         oldest = next(iter(_TABLES))
         save(oldest)
+        _RELEASED[0] += _TABLES[oldest][0].nodes_built
         del _TABLES[oldest]
 
 
 #: Nodes read from cache files by this process (so that nodes_built counts computed ones only).
 _LOADED = [0]
+#: Nodes held by the tables let go beyond MAX_TABLES (a soil Monte Carlo: a table per sample),
+#: so that nodes_built never falls when one is released.
+_RELEASED = [0]
 
 
 def nodes_built() -> int:
     """The k_G nodes this process computed (not read from a cache file) in the tables it holds:
     how much of a computation went into the table."""
-    return int(sum(table.nodes_built for table, _ in _TABLES.values())) - _LOADED[0]
+    return int(sum(table.nodes_built for table, _ in _TABLES.values())) + _RELEASED[0] - _LOADED[0]
 
 
 def save(name: Optional[str] = None) -> None:
