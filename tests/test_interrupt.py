@@ -38,16 +38,18 @@ STOP_BOUND = 10.0
 #: When the interrupt is sent [s] after the computation began: the engine is busy by then.
 SEND_AFTER = 3.0
 
-#: A prediction that outlasts SEND_AFTER on an idle machine: a fresh k_G table (the cache is off)
-#: and the bands to 250 Hz (to 80 Hz, since the engine's speed-ups, it could end in under 3 s).
+#: Predictions that outlast SEND_AFTER several times over on an idle machine: a fresh k_G table
+#: (the cache is off), the bands to 250 Hz and three speeds (one speed to 250 Hz takes ~7 s on
+#: an idle machine; one to 80 Hz, since the engine's speed-ups, could end in under 3 s).
 PREDICT = textwrap.dedent("""
     import sys, railvib as rv
     model = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
                           rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004")))
     print("started", flush=True)
     try:
-        model.predict(speed=60.0, distances=[5.0, 10.0, 20.0], roughness=rv.roughness.preset("combined_default"),
-                      bands=(1, 250))
+        for speed in (40.0, 60.0, 80.0):
+            model.predict(speed=speed, distances=[5.0, 10.0, 20.0], roughness=rv.roughness.preset("combined_default"),
+                          bands=(1, 250))
     except KeyboardInterrupt:
         print("KeyboardInterrupt", flush=True)
         sys.exit(7)
@@ -104,8 +106,17 @@ def test_predict_raises_keyboard_interrupt_promptly(tmp_path):
     assert seconds < STOP_BOUND, f"{seconds:.1f} s from SIGINT to the end"
 
 
+#: A ``railvib run`` that outlasts SEND_AFTER many times over (19 s on an idle machine, where the
+#: default case alone, ~3 s after its staging folder appears, could end before the signal).
+LONG_RUN = """speeds = [40.0, 60.0, 80.0]
+[outputs]
+bands = [1.0, 250.0]
+"""
+
+
 def test_command_line_exits_130_without_traceback(tmp_path):
-    code, out, err, seconds = _interrupt([sys.executable, "-m", "railvib", "run", "--speeds", "60", "--out", "out"],
+    (tmp_path / "long.toml").write_text(LONG_RUN, encoding="utf-8")
+    code, out, err, seconds = _interrupt([sys.executable, "-m", "railvib", "run", "long.toml", "--out", "out"],
                                          _wrote_scenario(tmp_path / "out"), cwd=tmp_path, env=_environment())
     assert code == 130, (code, out, err)
     assert err.strip().splitlines()[-1] == "railvib: interrupted", err
