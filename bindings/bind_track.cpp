@@ -12,6 +12,7 @@
 #include <pybind11/stl.h>
 
 #include "interruptible.hpp"
+#include "railvib/thread_budget.hpp"
 #include "numpy_pairs.hpp"
 #include "railvib/ground/ground_under_track.hpp"
 #include "railvib/ground/winkler_foundation.hpp"
@@ -115,6 +116,7 @@ py::tuple at_points(const RealArray& Omega, const RealArray& xi, int threads, Ca
     for (std::ptrdiff_t i = 0; i < count; ++i) {
       if (failed.load(std::memory_order_relaxed)) continue;  // an OpenMP loop cannot break: skip the rest
       railvib::InterruptScope scope(interrupt);                // the OpenMP threads see the caller's
+      railvib::ThreadBudgetScope budget(static_cast<std::size_t>(threads));  // a table build shares the call's threads
       try {
         const auto k = static_cast<std::size_t>(i);
         reports.set(k, call(w[k], x, nx, v + k * nx, e + k * nx));

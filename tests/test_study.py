@@ -164,6 +164,24 @@ def test_the_plan_holds_every_case_of_a_ground_until_its_table_is_built_and_lend
     assert all(entry[2] is None and entry[3] == 1 for entry in planned)
 
 
+def test_the_plan_evens_out_the_cases_per_thread():
+    from railvib.study.runner import plan
+    # five speeds of four cases (whole chains would put 12 cases on one worker and 8 on the other)
+    cases = _cases([("g", s) for s in (20.0, 25.0, 30.0, 35.0, 40.0) for _ in range(4)])
+    planned = plan(cases, {"a": 1, "b": 1}, {"a": "host", "b": "host"})
+    assert sorted(e[0].digest for e in planned) == sorted(c.digest for c in cases)   # each case once
+    counts = [sum(e[1] == a for e in planned) for a in ("a", "b")]
+    assert sorted(counts) == [10, 10], counts
+    assert planned[0][2] is None and all(e[2] is planned[0][0] for e in planned[1:])  # one leader, first
+    # weighted by threads: a worker of two threads takes twice the cases of a one-thread worker
+    planned = plan(_cases([("g", s) for s in (20.0, 25.0, 30.0) for _ in range(4)]), {"a": 2, "b": 1})
+    counts = {a: sum(e[1] == a for e in planned) for a in ("a", "b")}
+    assert counts == {"a": 8, "b": 4}, counts
+    # a Monte Carlo (every case its own leader) is balanced by whole groups, nothing moved
+    planned = plan(_cases([(f"g{i}", 20.0) for i in range(5)]), {"a": 1, "b": 1})
+    assert sorted(sum(e[1] == a for e in planned) for a in ("a", "b")) == [2, 3]
+
+
 def test_a_case_on_more_threads_gives_the_same_numbers_bit_for_bit():
     from railvib.study.cases import LEVELS, compute_case
     case = parse_study(copy.deepcopy(STUDY)).cases[0]

@@ -4,7 +4,7 @@
 /// (the implementation's helpers). Kept complete by the CTest check
 /// tests/cpp/check_umbrella_header.cmake; each header also compiles on its own.
 ///
-/// Namespaces: railvib (types, conventions, the interrupt hook), railvib::ground, railvib::track,
+/// Namespaces: railvib (types, conventions, the interrupt hook, the thread budget), railvib::ground, railvib::track,
 /// railvib::moving_load, railvib::vehicle. SI units throughout (conventions.hpp).
 
 #include "railvib/conventions.hpp"
@@ -25,6 +25,7 @@
 #include "railvib/ground/winkler_foundation.hpp"
 #include "railvib/interrupt.hpp"
 #include "railvib/moving_load/moving_load_fft.hpp"
+#include "railvib/thread_budget.hpp"
 #include "railvib/track/beam.hpp"
 #include "railvib/track/track_ground_coupling.hpp"
 #include "railvib/track/track_stack.hpp"

@@ -145,7 +145,8 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
     The cases of one ground and contact width (a group) read one k_G table, and within it the
     cases of one speed read the same blocks of it: such a chain goes to one worker. Chains are
     placed on the least loaded worker (load: cases per thread), on one already holding the
-    group while that costs at most one chain of balance. The group's first case (its leader)
+    group while that costs at most one chain of balance; then single cases move until the
+    cases per thread differ by at most one (:func:`_balance`). The group's first case (its leader)
     runs first and builds the table; every other case of the group takes the leader's result
     as an argument, so that none starts before the table is on disk, not even one an idle
     worker steals from the leader's own queue (which built the whole table a second time
@@ -175,7 +176,7 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
         load[address] += weight
         holders.setdefault(group, []).append(address)
         placed.append((group, address, cases))
-    leaders, out, first = {}, [], {}
+    leaders, out = {}, []
     for group, address, cases in placed:
         for case in cases:
             if group not in leaders:
@@ -183,7 +184,10 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
                 out.append([case, address, None, workers[address]])
             else:
                 out.append([case, address, leaders[group][0], workers[address]])
-            first.setdefault(address, out[-1])
+    _balance(out, workers)
+    first: dict = {}
+    for entry in out:
+        first.setdefault(entry[1], entry)
     heads = {id(entry[0]): entry for entry in first.values() if entry[2] is None}
     for address, entry in first.items():
         leader = entry[2]
@@ -193,6 +197,34 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
         if hosts.get(address) == hosts.get(head[1]):
             head[3] += workers[address]                 # this worker waits for the leader: lend its threads
     return [tuple(entry) for entry in out]
+
+
+def _balance(out: list, workers: dict) -> None:
+    """Evens out the cases per thread of a plan (in place): whole chains can leave one worker
+    a chain longer than another (five speeds of four cases on two workers: 12 cases against 8,
+    and the second worker idle for the last 2.4 s of a 20 s sweep; Dask's work stealing did
+    not move them). While moving one case from the most loaded worker to the least loaded
+    makes the largest load smaller, the most loaded worker's last case that is not a leader
+    goes to the end of the least loaded one's queue: it runs last there, long after its
+    leader, and reads the table from disk (the nodes of its speed the other worker built are
+    built again, a few thousand, tens of milliseconds; on a worker that held no case of its
+    ground, the rows' kappa-tables too, under a second, against as much idle time)."""
+    count = {address: 0 for address in workers}
+    for entry in out:
+        count[entry[1]] += 1
+    while True:
+        most = max(count, key=lambda a: (count[a] / workers[a], a))
+        least = min(count, key=lambda a: (count[a] / workers[a], a))
+        if (count[least] + 1) / workers[least] >= count[most] / workers[most]:
+            return
+        movable = [i for i, entry in enumerate(out) if entry[1] == most and entry[2] is not None]
+        if not movable:
+            return
+        entry = out.pop(movable[-1])
+        entry[1], entry[3] = least, workers[least]
+        out.append(entry)
+        count[most] -= 1
+        count[least] += 1
 
 
 def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Optional[int], timeout: float) -> None:

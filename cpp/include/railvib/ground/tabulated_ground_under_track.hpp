@@ -73,6 +73,7 @@
 #include "railvib/ground/ground_under_track.hpp"
 #include "railvib/ground/layered_ground_under_track.hpp"
 #include "railvib/interrupt.hpp"
+#include "railvib/thread_budget.hpp"
 #include "railvib/types.hpp"
 
 namespace railvib::ground {
@@ -133,6 +134,10 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     for (const auto& b : blocks_) count += b.size();
     return count;
   }
+
+  /// The most threads a build of this table's blocks has run on so far (0: none built): at most
+  /// the thread_budget() of the calls that built them.
+  std::size_t build_threads() const { return build_threads_.load(std::memory_order_relaxed); }
 
   /// Number of blocks (rows x blocks per row); block index = row * blocks_per_row + k.
   std::size_t block_count() const { return blocks_.size(); }
@@ -335,7 +340,8 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
       const std::size_t j = index / blocks_per_row_;
       if (!integrals_[j] && (new_rows.empty() || new_rows.back() != j)) new_rows.push_back(j);
     }
-    // Independent work (the exact ground is const and thread-safe): one thread per core,
+    // Independent work (the exact ground is const and thread-safe): as many threads as the
+    // caller's budget allows (thread_budget.hpp: every core unless the caller shared them out),
     // each taking the next item (items differ in cost: the rows' kappa-tables grow with
     // omega). Every item checks the caller's interrupt first, so a stop ends the build within
     // one item per thread (a group of one row's blocks; each strip integral checks too); the workers inherit the
@@ -343,8 +349,10 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     // once all have stopped. Nothing is published before every block is built, so an
     // interrupted build leaves the table as it was (plus kappa-tables of rows, kept anyway).
     Interrupt* const interrupt = current_interrupt();
-    const auto in_parallel = [interrupt](std::size_t count, const auto& task) {
-      const std::size_t workers = std::min<std::size_t>(count, std::max(1u, std::thread::hardware_concurrency()));
+    const std::size_t budget = thread_budget();
+    const auto in_parallel = [this, interrupt, budget](std::size_t count, const auto& task) {
+      const std::size_t workers = std::min(count, budget);
+      if (workers > build_threads_.load(std::memory_order_relaxed)) build_threads_.store(workers);  // under mutex_
       std::atomic<std::size_t> next{0};
       std::atomic<bool> failed{false};
       std::exception_ptr failure;
@@ -466,6 +474,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   mutable std::vector<std::unique_ptr<StripLoadIntegrals>> integrals_;  // kappa-tables of incomplete rows
   mutable std::vector<std::map<int, StripLoadIntegrals::Tail>> tails_;  // their shared tails, by octave
   mutable std::timed_mutex mutex_;
+  mutable std::atomic<std::size_t> build_threads_{0};
 };
 
 }  // namespace railvib::ground
