@@ -1,6 +1,7 @@
 """Free waves of the undamped track on its ground, the critical speed and the brute-force check
 (docs/model.md, section 12)."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -102,8 +103,20 @@ def test_uncoupled_crossing_is_the_free_track_on_the_ground_mode(lighter):
     assert modes.phase_velocity[0, 0] == pytest.approx(result.uncoupled_speed, rel=1e-6)
 
 
-def test_critical_speed_is_cached(lighter):
-    assert rv.critical_speed(lighter) is rv.critical_speed(lighter)
+def test_critical_speed_is_remembered_by_the_parameters(lighter):
+    first = rv.critical_speed(lighter)
+    assert rv.critical_speed(lighter) is first
+    # a new model of the same parameters (a study's next case) finds it without a search
+    assert rv.critical_speed(track_ground("sheng2004_lighter")) is first
+    # other parameters, another search: a pad 1 % stiffer changes the coupled branch
+    stiffer = dataclasses.replace(rv.presets.track("sheng2004_lighter"),
+                                  pad_stiffness=1.01 * rv.presets.track("sheng2004_lighter").pad_stiffness)
+    other = rv.critical_speed(rv.TrackGround(stiffer, TABLE2))
+    assert other is not first and other.speed != first.speed
+    # where there is none, the refusal is remembered and repeated
+    for _ in range(2):
+        with pytest.raises(ValueError, match="max_frequency"):
+            rv.critical_speed(lighter, max_frequency=5.0)
 
 
 def test_brute_force_peak_light(lighter):

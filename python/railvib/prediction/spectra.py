@@ -1085,7 +1085,7 @@ def _checked_case(model, speed, distances, roughness, bands, *, centreline: bool
 
 
 def _check_critical_speed(track_ground, speed: float):
-    """The track's critical speed (cached per TrackGround; None where undefined), with a
+    """The track's critical speed (remembered per track and ground; None where undefined), with a
     CriticalSpeedWarning when ``speed`` is above the warned fraction of it."""
     message = speed_warning(track_ground, speed)
     if message is not None:

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Optional, TYPE_CHECKING
 
@@ -506,19 +507,29 @@ def _ground_fundamental(undamped, frequency: float) -> float:
     return float(ground_dispersion_curves(undamped, [frequency], 1, tolerance=1e-13).phase_velocity[0, 0])
 
 
-def _free_track_lowest(stack: _Stack, beta: float) -> float:
-    """omega [rad/s] of the free track's lowest branch at wavenumber beta (count bisection)."""
-    hi = 1.0
-    while stack.pivots(np.array([beta]), hi)[0][0] < 1:
-        hi *= 2.0
-    lo = 0.0
+def _free_track_lowest(stack: _Stack, beta) -> np.ndarray:
+    """omega [rad/s] of the free track's lowest branch at wavenumbers beta (an array): the
+    omega where the count of negative pivots of its dynamic stiffness first reaches 1 (by
+    Sylvester's law of inertia, the number of its eigenvalues omega^2 below), bisected to
+    1e-13 for every wavenumber at once. (An eigensolver is no shortcut: at small beta, where
+    EI beta^4 is 1e-7 of the pads' stiffness, its lowest eigenvalue loses most of its digits;
+    the count does not.)"""
+    beta = np.atleast_1d(np.asarray(beta, dtype=float))
+    hi = np.ones(beta.shape)
+    while True:
+        short = stack.pivots(beta, hi)[0] < 1
+        if not short.any():
+            break
+        hi = np.where(short, 2.0 * hi, hi)
+    lo = np.zeros(beta.shape)
+    active = np.ones(beta.shape, dtype=bool)
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        if stack.pivots(np.array([beta]), mid)[0][0] >= 1:
-            hi = mid
-        else:
-            lo = mid
-        if hi - lo < 1e-13 * hi:
+        above = stack.pivots(beta, mid)[0] >= 1
+        hi = np.where(active & above, mid, hi)
+        lo = np.where(active & ~above, mid, lo)
+        active &= ~(hi - lo < 1e-13 * hi)
+        if not active.any():
             break
     return 0.5 * (lo + hi)
 
@@ -529,9 +540,9 @@ def _uncoupled_crossing(model: _Model, f_max: float):
     ground's wavenumber and the coupled branch is trapped). Returns (f, k0) or None."""
     def phi(f):
         k0 = float(_radiation_wavenumbers(model.ground, np.array([f]))[0])
-        return _free_track_lowest(model.stack, k0) - angular_frequency(f), k0
+        return float(_free_track_lowest(model.stack, k0)[0]) - angular_frequency(f), k0
     grid = np.geomspace(f_max / 400.0, f_max, 160)
-    values = [phi(f)[0] for f in grid]
+    values = _free_track_lowest(model.stack, _radiation_wavenumbers(model.ground, grid)) - angular_frequency(grid)
     for j in range(grid.size - 1):
         if values[j] < 0 <= values[j + 1]:
             root = _brent(lambda f: phi(f)[0], grid[j], grid[j + 1], values[j], values[j + 1], 1e-10 * grid[j + 1])
@@ -553,22 +564,51 @@ def _check_track_ground(track_ground):
     return track_ground
 
 
-_CACHE_ATTRIBUTE = "_critical_speed_cache"
+#: Critical speeds found in this process, by value: (track stack, ground, max_frequency) ->
+#: CriticalSpeed, or the ValueError's message where there is none. By value, not per
+#: TrackGround object: a study builds a new model for every case, and the search (~0.4 s) was
+#: half the time of each case of a sweep over speeds, which share a few tracks and one ground.
+#: The stack and the ground are frozen dataclasses: equal parameters, equal keys.
+_FOUND: "OrderedDict" = OrderedDict()
+#: The most entries kept (the oldest go first): a soil Monte Carlo makes a new ground per sample.
+_FOUND_LIMIT = 256
 
 
 def critical_speed(track_ground: "TrackGround", *, max_frequency: float = 200.0) -> CriticalSpeed:
     """The critical speed of ``track_ground`` (a :class:`railvib.TrackGround` on a layered ground).
 
     The lowest phase velocity of the lowest free-wave branch of the undamped system (see
-    :class:`CriticalSpeed`), searched up to max_frequency [Hz]; cached on the TrackGround.
+    :class:`CriticalSpeed`), searched up to max_frequency [Hz]; remembered in the process by the
+    track's and ground's parameters.
     ValueError if the ground has no layer, or if the lowest branch's trapped segment does not end
     below max_frequency (the frequency range cannot bracket it).
     """
     track_ground = _check_track_ground(track_ground)
     f_max = finite_number("max_frequency [Hz]", max_frequency, minimum=0.0, minimum_inclusive=False)
-    cache = getattr(track_ground, _CACHE_ATTRIBUTE, None)
-    if cache is not None and f_max in cache:
-        return cache[f_max]
+    key = (track_ground.track.as_stack(), track_ground.ground, f_max)
+    if key in _FOUND:
+        _FOUND.move_to_end(key)
+        found = _FOUND[key]
+        if isinstance(found, str):
+            raise ValueError(found)
+        return found
+    try:
+        found = _search(track_ground, f_max)
+    except ValueError as problem:   # no critical speed: remembered too (an interrupt is not)
+        _remember(key, str(problem))
+        raise
+    _remember(key, found)
+    return found
+
+
+def _remember(key, found) -> None:
+    _FOUND[key] = found
+    while len(_FOUND) > _FOUND_LIMIT:
+        _FOUND.popitem(last=False)
+
+
+def _search(track_ground: "TrackGround", f_max: float) -> CriticalSpeed:
+    """critical_speed's search (uncached)."""
     start = time.perf_counter()
     model = _Model(track_ground)
     crossing = _uncoupled_crossing(model, f_max)
@@ -621,10 +661,6 @@ def critical_speed(track_ground: "TrackGround", *, max_frequency: float = 200.0)
                            uncoupled_wavenumber=float(k_end),
                            ground_speed=_ground_fundamental(model.ground, f_c),
                            elapsed=time.perf_counter() - start)
-    if cache is None:
-        cache = {}
-        setattr(track_ground, _CACHE_ATTRIBUTE, cache)
-    cache[f_max] = result
     return result
 
 
