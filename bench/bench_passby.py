@@ -22,6 +22,7 @@ import time
 import numpy as np
 
 import railvib as rv
+from railvib.cores import available_cores
 
 
 def _uptime() -> str:
@@ -52,7 +53,7 @@ def main():
     distances = [5.0, 10.0, 20.0]
     c = args.speed
     print(f"Mk 3 on the heavier track, Table 2 ground, {c:g} m/s, 5/10/20 m, 1-100 Hz; "
-          f"{rv.spectra.available_cores()} cores")
+          f"{available_cores()} cores")
     model.predict(c, distances, rough, bands=bands)       # untimed: the k_G table's nodes
     walls = {}
 

@@ -33,6 +33,7 @@ import time
 import numpy as np
 
 import railvib as rv
+from railvib.cores import available_cores
 from railvib import spectra as sp
 
 
@@ -129,7 +130,7 @@ def main():
     rough = rv.roughness.preset("combined_default")
     bands = rv.ThirdOctaveBands(1.0, 100.0)
     distances = [5.0, 10.0, 20.0]
-    cores = rv.spectra.available_cores()
+    cores = available_cores()
     print(f"Mk 3 on the heavier track, Table 2 ground, {args.speed:g} m/s, 5/10/20 m, 1-100 Hz"
           f"{' (stand-in rail receptances)' if args.stand_in_rail else ''}; {cores} cores")
     model = build(1, args.stand_in_rail)

@@ -112,10 +112,8 @@ up to 10 Hz; a rate up to 2 x that edge (Nyquist below the bands) is refused.
 
 from __future__ import annotations
 
-import ctypes
 import time as clock
 from concurrent.futures import ThreadPoolExecutor
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Optional, Union
 
@@ -125,12 +123,13 @@ from .. import assessment
 from ..assessment.criteria import BuildingTransfer
 from ..checks import finite_array, finite_number
 from ..conventions import REFERENCE_VELOCITY, TWO_PI
+from ..cores import available_cores, one_blas_thread
 from ..ground import table_cache as ground_table_cache
 from ..third_octave_bands import BandsLike, ThirdOctaveBands, as_bands, decibels
 from .spectra import (DECAY, FORCE_POINTS_PER_DECADE, FREQUENCIES_PER_BAND, GROUND_TOLERANCE, QUADRATURE_POINTS,
                       _checked_case, _graded_edges, _ground_displacement, _interpolated, _lagrange_stencils,
                       _observation_frequencies, _positive_integer, _rail_receptance_table, _Settings,
-                      _slowest_wave_speed, available_cores)
+                      _slowest_wave_speed)
 
 #: Time constant of the running rms the lead-in lets settle [s] (the 'slow' time weighting).
 RUNNING_RMS_TIME_CONSTANT = 1.0
@@ -427,43 +426,6 @@ def _wavenumber_nodes(omega: float, slow: float, y_min: float, y_max: float, upp
     return nodes
 
 
-@contextmanager
-def _one_blas_thread():
-    """numpy's OpenBLAS on one thread for the duration, then as it was (nothing if not found).
-
-    The synthesis is ~10^3 products of (bins x receivers, ~10^3) by (~10^3, axles x
-    realisations): big enough for OpenBLAS to split each over its threads, too small to gain
-    from it. On a loaded machine the split products were measured 20-100x slower than on one
-    thread (their threads wait for each other)."""
-    library = None
-    try:
-        with open("/proc/self/maps") as maps:
-            paths = {line.split()[-1] for line in maps if "openblas" in line.lower() and ".so" in line}
-        for path in sorted(paths):
-            candidate = ctypes.CDLL(path)
-            for prefix in ("scipy_openblas", "openblas"):
-                suffix = "64_" if prefix == "scipy_openblas" else ""
-                setter = getattr(candidate, f"{prefix}_set_num_threads{suffix}", None)
-                getter = getattr(candidate, f"{prefix}_get_num_threads{suffix}", None)
-                if setter is not None and getter is not None:
-                    library = (setter, getter)
-                    break
-            if library:
-                break
-    except OSError:
-        library = None
-    if library is None:
-        yield
-        return
-    setter, getter = library
-    before = int(getter())
-    setter(1)
-    try:
-        yield
-    finally:
-        setter(before)
-
-
 def _window_ground(coarse, node_sets, grounds, k, frequency, window, d_beta) -> np.ndarray:
     """U (sum_j (window_j + 1), n_y) at |beta*| = 0, d_beta, .. window_j d_beta for the fine
     frequencies between coarse[k] and coarse[k + 1] (concatenated, bin after bin): 4-point
@@ -591,7 +553,8 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
     timing["rail_receptances"] = clock.perf_counter() - t1
     t1 = clock.perf_counter()
     forces = np.zeros((m.size, positions.size), dtype=complex)
-    forces[live] = model.reduced_forces(omega, c, table_frequency, table)      # Q_l(Omega_m)
+    with one_blas_thread():   # the wheel-rail solves of a long train go through numpy's LAPACK
+        forces[live] = model.reduced_forces(omega, c, table_frequency, table)  # Q_l(Omega_m)
     timing["forces"] = clock.perf_counter() - t1
     ground_table_cache.save()
 
@@ -624,7 +587,7 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
     t1 = clock.perf_counter()
     dynamic = np.zeros((f.size, y.size, count), dtype=complex)
     interval = np.clip(np.searchsorted(coarse, f, side="right") - 1, 0, coarse.size - 2)
-    with _one_blas_thread():        # and the groups on the cores (disjoint bins; numpy frees the GIL)
+    with one_blas_thread():         # and the groups on the cores (disjoint bins; numpy frees the GIL)
         if threads > 1:
             with ThreadPoolExecutor(max_workers=threads) as pool:
                 list(pool.map(_synthesise_group, np.unique(interval)))

@@ -83,7 +83,6 @@ How the integral is evaluated (all choices automatic, each checked by refinement
 
 from __future__ import annotations
 
-import os
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
@@ -96,6 +95,7 @@ from numpy.typing import ArrayLike
 from .. import _core, progress
 from ..ground import table_cache as ground_table_cache
 from ..checks import finite_array, finite_number
+from ..cores import available_cores, one_blas_thread
 from ..conventions import REFERENCE_VELOCITY, TWO_PI
 from ..ground.layered_ground import LayeredGround
 from ..ground.under_track import MAXIMUM_SPEED
@@ -926,14 +926,6 @@ def _coherent_part(D):
     return coherent, rest
 
 
-def available_cores() -> int:
-    """Cores this process may run on (its CPU affinity), at least 1."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
-
-
 def _check_bands(bands) -> ThirdOctaveBands:
     if bands is None:
         bands = ThirdOctaveBands(*DEFAULT_BANDS)
@@ -999,7 +991,8 @@ def predict(model: CoupledModel, speed: float, distances: ArrayLike, roughness: 
     warn_incomplete_coverage(coverage, bands, c, roughness)
     warn_receivers_on_track(y, 0.5 * model.track_ground.track.as_stack().contact_width)
     regime = speed_regime(ground, c)
-    spectra = _spectra(model, c, y, roughness, bands, settings, _slowest_wave_speed(ground))
+    with one_blas_thread():   # the threads are ours: numpy's BLAS on one (railvib/cores.py says why)
+        spectra = _spectra(model, c, y, roughness, bands, settings, _slowest_wave_speed(ground))
     frequency, dynamic, quasi, timing = spectra.frequency, spectra.dynamic, spectra.quasi, spectra.timing
     ground_table_cache.save()  # the k_G nodes this prediction added, for the next run
     total = dynamic + quasi

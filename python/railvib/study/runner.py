@@ -26,22 +26,15 @@ How the cases reach the workers:
 
 from __future__ import annotations
 
-import os
 import sys
 from typing import Callable, Optional
 
+from ..cores import available_cores
 from .cases import RECORD, CaseStore, compute_case
 from .spec import Study, StudyError
 
 #: Seconds to wait for a scheduler given by address before giving up with a clear error.
 CONNECT_TIMEOUT = 10.0
-
-
-def available_cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
 
 
 def _progress_bar(total: int, enabled: Optional[bool]):
