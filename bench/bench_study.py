@@ -11,7 +11,8 @@ figures are wall-clock times on a shared machine):
    overhead per case is (study wall time x workers - the cases' own compute time) / cases.
 3. A soil Monte Carlo of the default case (every sample a new ground, so a new k_G table):
    each sample's case timed cold (table built) and again warm (table in memory); the
-   difference is the table build. From it, what 1000 samples would cost on this machine.
+   difference is the table build. Then the same samples as a study on one and on two
+   workers. From these, what 1000 samples would cost on this machine.
 
 ``python bench/bench_study.py [--quick]`` (``--quick``: coarser settings, 6 Monte Carlo samples).
 """
@@ -110,10 +111,11 @@ def main() -> None:
 
     # 3. soil Monte Carlo of the default case: cold (new table) and warm, per sample
     os.environ["RAILVIB_CACHE_DIR"] = os.path.join(root, "cache-mc")
-    mc = parse_study({"title": "bench Monte Carlo", "settings": settings,
-                      "monte_carlo": {"samples": samples, "seed": 1, "correlation": 0.5,
-                                      "layers": [{"s_wave_speed": 0.2, "thickness": 0.15}],
-                                      "halfspace": {"s_wave_speed": 0.1}}})
+    mc_document = {"title": "bench Monte Carlo", "settings": settings,
+                   "monte_carlo": {"samples": samples, "seed": 1, "correlation": 0.5,
+                                   "layers": [{"s_wave_speed": 0.2, "thickness": 0.15}],
+                                   "halfspace": {"s_wave_speed": 0.1}}}
+    mc = parse_study(copy.deepcopy(mc_document))
     cold, warm_times = [], []
     for case in mc.cases:
         cold.append(compute_case(case.inputs)["seconds"])
@@ -125,12 +127,17 @@ def main() -> None:
     print(f"   per sample: {cold.mean():.1f} s (min {cold.min():.1f}, max {cold.max():.1f}) = k_G table build "
           f"{table.mean():.1f} s ({100 * table.sum() / cold.sum():.0f}%) + prediction {warm_times.mean():.1f} s "
           f"({100 * warm_times.sum() / cold.sum():.0f}%)")
-    efficiency = min(1.0, (one / two) / 2.0)
+    # the same samples as a study on one and on two workers (no leader: every sample its own ground)
+    mc_walls = {workers: _timed_study(mc_document, workers, os.path.join(root, f"cache-mc-{workers}"))[0]
+                for workers in (1, 2)}
+    efficiency = min(1.0, mc_walls[1] / mc_walls[2] / 2.0)
+    print(f"   as a study: {mc_walls[1]:.1f} s on 1 worker, {mc_walls[2]:.1f} s on 2 "
+          f"({mc_walls[1] / mc_walls[2]:.2f}x, each run with its own empty cache)")
     per_sample = cold.mean()
     for workers in (1, 2):
         total = 1000 * per_sample / (workers * (efficiency if workers > 1 else 1.0))
         print(f"   1000 samples on {workers} worker(s): ~{total / 3600:.1f} h "
-              f"(1000 x {per_sample:.1f} s{'' if workers == 1 else f' / 2 / {efficiency:.2f} (scaling of 1.)'})")
+              f"(1000 x {per_sample:.1f} s{'' if workers == 1 else f' / 2 / {efficiency:.2f} (the scaling above)'})")
     print(f"   (extrapolated linearly: each sample is an independent new ground, so its time does not depend on "
           f"the study's size; at this machine's load, see uptime)")
     print(f"\nat the end: {_uptime()}")
