@@ -122,6 +122,18 @@ def test_ensemble_matches_the_spectral_model_quick(mk3):
     assert quasi < 0.05
 
 
+def test_a_wave_narrower_than_the_records_nodes_is_said(mk3):
+    """The slab's track-ground wave (half-width down to 1e-3 rad/m near 86.7 Hz, where it is
+    undamped) falls between the records' ground nodes (0.14 rad/m apart): a ConvergenceWarning
+    names the bands. The heavier track's waves there (half-widths of 0.2 rad/m against nodes
+    0.12 apart) are followed: no warning (passby.UNRESOLVED says where the line is drawn)."""
+    slab = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                         rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004")))
+    with pytest.warns(rv.ConvergenceWarning, match=r"narrower than the records' ground nodes.* 80, "):
+        slab.passby(25.0, [5.0], ROUGHNESS, seed=1, bands=rv.ThirdOctaveBands(63, 100))
+    mk3.passby(25.0, [5.0], ROUGHNESS, seed=1, bands=rv.ThirdOctaveBands(63, 100))  # warnings are errors here
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("speed", [25.0, 60.0])
 def test_ensemble_matches_the_spectral_model(mk3, speed):

@@ -113,6 +113,7 @@ up to 10 Hz; a rate up to 2 x that edge (Nyquist below the bands) is refused.
 from __future__ import annotations
 
 import time as clock
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Optional, Union
@@ -126,11 +127,18 @@ from ..conventions import REFERENCE_VELOCITY, TWO_PI
 from ..cores import available_cores, one_blas_thread
 from ..ground import table_cache as ground_table_cache
 from ..third_octave_bands import BandsLike, ThirdOctaveBands, as_bands, decibels
+from ..track.track_ground import ConvergenceWarning
 from .spectra import (DECAY, FORCE_POINTS_PER_DECADE, FREQUENCIES_PER_BAND, GROUND_TOLERANCE, QUADRATURE_POINTS,
                       _checked_case, _graded_edges, _ground_displacement, _interpolated, _lagrange_stencils,
                       _observation_frequencies, _positive_integer, _rail_receptance_table, _Settings,
-                      _slowest_wave_speed)
+                      _slowest_wave_speed, _track_ground_waves)
 
+#: Node spacings per half-width of a track-ground wave beyond which the records do not follow
+#: it: the area under a Lorentzian |U|^2 peak from its 4-point interpolation on nodes h apart
+#: errs by 0.4 % at h = its half-width, 3 % (0.13 dB) at 1.5 half-widths, 9 % at 2, 28 % at 3
+#: (the worst over the nodes' offsets). The heavier track's 50 Hz wave at 60 m/s (half-width
+#: 0.076 rad/m, nodes 0.087 apart) is followed; the slab's near 86.7 Hz (1e-3, nodes 0.14) is not.
+UNRESOLVED = 1.5
 #: Time constant of the running rms the lead-in lets settle [s] (the 'slow' time weighting).
 RUNNING_RMS_TIME_CONSTANT = 1.0
 #: Time constants of lead-in: the running rms keeps e^-5 of what came before the record.
@@ -452,6 +460,29 @@ def _window_ground(coarse, node_sets, grounds, k, frequency, window, d_beta) -> 
     return U
 
 
+def _warn_unresolved_waves(found, bands: ThirdOctaveBands) -> None:
+    """A ConvergenceWarning naming the bands where a track-ground wave is narrower than the
+    passby's ground nodes: its |U|^2 peak falls between them, and the interpolation along
+    |beta*| at fixed slowness (which the wave's peak does not keep as f changes) cannot follow
+    it. found: (frequency [Hz], TrackWave) pairs. The spectral model (``predict``) follows such
+    waves with graded cells; the records do not yet."""
+    if not found:
+        return
+    frequencies = np.array([f for f, _ in found])
+    inside = (frequencies >= bands.lower_edges[0]) & (frequencies <= bands.upper_edges[-1])
+    if not np.any(inside):
+        return
+    which = np.unique([int(np.clip(np.searchsorted(bands.upper_edges, f), 0, bands.centres.size - 1))
+                       for f in frequencies[inside]])
+    narrowest = min((wave for f, wave in found), key=lambda wave: wave.width)
+    warnings.warn(f"passby: a track-ground wave is narrower than the records' ground nodes at "
+                  f"{frequencies[inside].min():.1f}-{frequencies[inside].max():.1f} Hz (half-width down to "
+                  f"{narrowest.width:.2g} rad/m at {narrowest.wavenumber:.3f} rad/m, nodes "
+                  f"{narrowest.spacing:.2g} rad/m apart): the records' content in the "
+                  f"{', '.join(f'{bands.nominal[i]:g}' for i in which)} Hz band(s) is not converged "
+                  f"(predict's band levels follow such waves)", ConvergenceWarning, stacklevel=3)
+
+
 def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=None, sample_rate=None,
            duration=None, bands=None, reference_velocity: float = REFERENCE_VELOCITY,
            threads: Optional[int] = None, return_timing: bool = False):
@@ -517,14 +548,22 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
     t1 = clock.perf_counter()
 
     def evaluate(k):
-        return _ground_displacement(tg, np.concatenate([node_sets[k], [TWO_PI * coarse[k] / c]]), y,
-                                    coarse[k], GROUND_TOLERANCE)
+        nodes = node_sets[k]
+        U, transfer = _ground_displacement(tg, np.concatenate([nodes, [TWO_PI * coarse[k] / c]]), y, coarse[k],
+                                           GROUND_TOLERANCE, with_transfer=True)
+        # the track-ground waves narrower than these nodes resolve (the slab's near 84-88 Hz):
+        # nodes more than UNRESOLVED half-widths apart
+        narrow = [wave for wave in _track_ground_waves(tg, coarse[k], nodes, transfer[:-1])
+                  if wave.spacing > UNRESOLVED * wave.width]
+        return U, narrow
 
     if threads > 1:
         with ThreadPoolExecutor(max_workers=threads) as pool:
-            grounds = list(pool.map(evaluate, range(coarse.size)))
+            evaluated = list(pool.map(evaluate, range(coarse.size)))
     else:
-        grounds = [evaluate(k) for k in range(coarse.size)]
+        evaluated = [evaluate(k) for k in range(coarse.size)]
+    grounds = [U for U, _ in evaluated]
+    _warn_unresolved_waves([(coarse[k], wave) for k, (_, narrow) in enumerate(evaluated) for wave in narrow], bands)
     timing["ground"] = clock.perf_counter() - t1
     timing["ground_evaluations"] = int(sum(s.size + 1 for s in node_sets))
 
