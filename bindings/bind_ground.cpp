@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include "numpy_pairs.hpp"
+#include "railvib/ground/batched_compliance.hpp"
 #include "railvib/ground/layered_ground.hpp"
 
 namespace py = pybind11;
@@ -42,11 +43,13 @@ void register_ground(py::module_& m) {
           "surface_compliance",
           [](const LayeredGround& g, const RealArray& kappa, const RealArray& omega) {
             return railvib::bindings::pairwise(kappa, "kappa", omega, "omega", [&](const Real* k, const Real* w, std::size_t n, Complex* o) {
-              // Runs of equal omega (a kappa-table at one frequency) share one AtFrequency.
+              // Runs of equal omega (a kappa-table at one frequency) are evaluated as one batch.
               std::size_t i = 0;
               while (i < n) {
-                const LayeredGround::AtFrequency at = g.at_frequency(w[i]);
-                for (; i < n && w[i] == at.omega(); ++i) o[i] = at.surface_compliance(k[i]);
+                std::size_t end = i + 1;
+                while (end < n && w[end] == w[i]) ++end;
+                BatchedCompliance(g, w[i]).evaluate(k + i, end - i, o + i);
+                i = end;
               }
             });
           },

@@ -8,6 +8,7 @@
 /// railvib::moving_load, railvib::vehicle. SI units throughout (conventions.hpp).
 
 #include "railvib/conventions.hpp"
+#include "railvib/ground/batched_compliance.hpp"
 #include "railvib/ground/compliance_table.hpp"
 #include "railvib/ground/dispersion.hpp"
 #include "railvib/ground/ground_under_track.hpp"

@@ -58,6 +58,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "railvib/ground/batched_compliance.hpp"
 #include "railvib/ground/layered_ground.hpp"
 #include "railvib/types.hpp"
 
@@ -140,10 +141,10 @@ class ComplianceTable {
       throw std::invalid_argument("table tolerance must be in [1e-13, 1e-2], got " + std::to_string(tolerance));
     scaled_ = ground.halfspace().has_value() && omega == 0.0;
     // the ground at this omega once (its materials' moduli and wavenumbers), not per kappa
-    at_.emplace(ground.at_frequency(omega));
+    evaluator_.emplace(ground, omega);
     build_(seeds_());
     measure_tail_();
-    at_.reset();
+    evaluator_.reset();
     ground_ = nullptr;  // needed only while building
   }
 
@@ -217,17 +218,14 @@ class ComplianceTable {
   }
 
  private:
-  // F at kappa: G, or kappa G when scaled.
-  Complex f_(Real kappa) {
-    ++evaluations_;
-    if (scaled_) {
-      if (kappa == 0.0) {
-        const Material& m = *ground_->halfspace();
-        return (1.0 - m.poisson_ratio) / m.shear_modulus();
-      }
-      return kappa * at_->surface_compliance(kappa);
-    }
-    return at_->surface_compliance(kappa);
+  // F at n wavenumbers at once (G, or kappa G when scaled), by the batched evaluator.
+  void f_(const Real* kappa, std::size_t n, Complex* out) {
+    evaluations_ += n;
+    evaluator_->evaluate(kappa, n, out);
+    if (!scaled_) return;
+    const Material& m = *ground_->halfspace();
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] = kappa[i] == 0.0 ? Complex((1.0 - m.poisson_ratio) / m.shear_modulus()) : kappa[i] * out[i];
   }
 
   std::vector<Real> seeds_() {
@@ -294,18 +292,18 @@ class ComplianceTable {
   void refine_(Real a, Real b, Real reference, int stalls) {
     const auto& rule = detail::chebyshev_lobatto();
     constexpr int p = degree;
-    std::array<Complex, p + 1> values;
-    std::array<Complex, p> checks;
     const Real mid = 0.5 * (a + b), half = 0.5 * (b - a);
+    // The 17 nodes and the 16 check points in one batch: F at [0, p] are the values, at
+    // [p + 1, 2p] the checks.
+    std::array<Real, 2 * p + 1> kappa;
+    std::array<Complex, 2 * p + 1> f;
+    for (int j = 0; j <= p; ++j) kappa[j] = j == p ? a : (j == 0 ? b : mid + half * rule.node[j]);
+    for (int i = 0; i < p; ++i) kappa[p + 1 + i] = mid + half * rule.midpoint[i];
+    f_(kappa.data(), kappa.size(), f.data());
+    const Complex* values = f.data();
+    const Complex* checks = f.data() + p + 1;
     Real scale = 0.0;
-    for (int j = 0; j <= p; ++j) {
-      values[j] = f_(j == p ? a : (j == 0 ? b : mid + half * rule.node[j]));
-      scale = std::max(scale, std::norm(values[j]));  // squared magnitudes: no hypot per sample
-    }
-    for (int i = 0; i < p; ++i) {
-      checks[i] = f_(mid + half * rule.midpoint[i]);
-      scale = std::max(scale, std::norm(checks[i]));
-    }
+    for (const Complex& v : f) scale = std::max(scale, std::norm(v));  // squared magnitudes: no hypot per sample
     scale = std::sqrt(scale);
     std::array<Complex, p + 1> c;
     for (int k = 0; k <= p; ++k) {
@@ -339,9 +337,11 @@ class ComplianceTable {
 
   void measure_tail_() {
     const Real kt = end();
-    const Complex c_end = kt * at_->surface_compliance(kt);
-    const Complex c_half = 0.5 * kt * at_->surface_compliance(0.5 * kt);
+    const Real kappa[2] = {kt, 0.5 * kt};
+    Complex g[2];
+    evaluator_->evaluate(kappa, 2, g);
     evaluations_ += 2;
+    const Complex c_end = kt * g[0], c_half = 0.5 * kt * g[1];
     tail_constant_ = c_end;
     // The deviation falls like kappa^-2 (k_S^2 / kappa^2 terms): d(kappa_T/2) = 4 d(kappa_T),
     // so |c_half - c_end| = 3 d(kappa_T); beyond kappa_T it is smaller still.
@@ -349,7 +349,7 @@ class ComplianceTable {
   }
 
   const LayeredGround* ground_;
-  std::optional<LayeredGround::AtFrequency> at_;  // while building
+  std::optional<BatchedCompliance> evaluator_;  // while building
   Real omega_, tolerance_;
   bool scaled_ = false;
   Real kappa_end_ = 0.0, dense_end_ = 0.0;
