@@ -43,12 +43,19 @@ void register_ground(py::module_& m) {
           "surface_compliance",
           [](const LayeredGround& g, const RealArray& kappa, const RealArray& omega) {
             return railvib::bindings::pairwise(kappa, "kappa", omega, "omega", [&](const Real* k, const Real* w, std::size_t n, Complex* o) {
-              // Runs of equal omega (a kappa-table at one frequency) are evaluated as one batch.
+              // Runs of equal omega (a kappa-table at one frequency) are evaluated as one batch;
+              // runs shorter than a lane pack, where the batch would mostly compute padding,
+              // by the scalar path.
               std::size_t i = 0;
               while (i < n) {
                 std::size_t end = i + 1;
                 while (end < n && w[end] == w[i]) ++end;
-                BatchedCompliance(g, w[i]).evaluate(k + i, end - i, o + i);
+                if (end - i >= static_cast<std::size_t>(railvib::detail::lanes)) {
+                  BatchedCompliance(g, w[i]).evaluate(k + i, end - i, o + i);
+                } else {
+                  const LayeredGround::AtFrequency at = g.at_frequency(w[i]);
+                  for (std::size_t j = i; j < end; ++j) o[j] = at.surface_compliance(k[j]);
+                }
                 i = end;
               }
             });
