@@ -263,77 +263,112 @@ inline Real two_to(Real n) {  // 2^n for an integer n in [-1022, 1023]
 }
 }  // namespace lane_math
 
-/// exp(z) per lane. Real part: 2^n exp(r), n = round(x / ln 2), r = x - n ln 2 in two parts
-/// (ln 2 split so that n ln2_hi is exact), the scaling in two factors so that results down
-/// to the subnormals and overflow to +inf come out right. Imaginary part: sin, cos as in
-/// the file comment. Lanes with |Im z| >= 2^19 (beyond the exact reduction; no argument of
-/// the ground kernel comes near it) are recomputed with std::exp.
-inline CL exp(const CL& z) {
-  using namespace lane_math;
+namespace lane_math {
+/// exp(x) for a real x as 2^n exp(r), n = round(x / ln 2), r = x - n ln 2 in two parts (ln 2
+/// split so that n ln2_hi is exact), the scaling in two factors so that results down to the
+/// subnormals and overflow to +inf come out right.
+inline Real exp_real(Real x_in) {
   constexpr Real log2e = 1.4426950408889634074;
   constexpr Real ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const Real x = x_in < -1400.0 ? -1400.0 : (x_in > 1400.0 ? 1400.0 : x_in);  // 2^(n/2) stays normal
+  const Real n = (x * log2e + round_shift) - round_shift;
+  const Real r = (x - n * ln2_hi) - n * ln2_lo;
+  Real p = 1.0 + r * (1.0 / 13.0);  // reciprocals folded at compile time: no division
+  p = 1.0 + r * (1.0 / 12.0) * p;
+  p = 1.0 + r * (1.0 / 11.0) * p;
+  p = 1.0 + r * (1.0 / 10.0) * p;
+  p = 1.0 + r * (1.0 / 9.0) * p;
+  p = 1.0 + r * (1.0 / 8.0) * p;
+  p = 1.0 + r * (1.0 / 7.0) * p;
+  p = 1.0 + r * (1.0 / 6.0) * p;
+  p = 1.0 + r * (1.0 / 5.0) * p;
+  p = 1.0 + r * (1.0 / 4.0) * p;
+  p = 1.0 + r * (1.0 / 3.0) * p;
+  p = 1.0 + r * (1.0 / 2.0) * p;
+  p = 1.0 + r * p;
+  const Real n1 = (0.5 * n + round_shift) - round_shift, n2 = n - n1;
+  return p * two_to(n1) * two_to(n2);
+}
+
+/// sin y and cos y, the argument reduced by multiples of pi/2 in three parts (33, 33 and 53
+/// bits: k pio2_1 and k pio2_2 exact for |k| < 2^20), so exact to rounding for |y| < 2^19.
+inline void sin_cos(Real y, Real& sin_y, Real& cos_y) {
   constexpr Real two_over_pi = 6.36619772367581382433e-01;
-  // pi/2 in three parts of 33, 33 and 53 bits (k pio2_1 and k pio2_2 exact for |k| < 2^20)
   constexpr Real pio2_1 = 1.57079632673412561417e+00, pio2_2 = 6.07710050630396597660e-11,
                  pio2_3 = 2.02226624879595063154e-21;
+  const Real shifted = y * two_over_pi + round_shift;
+  std::uint64_t bits;
+  std::memcpy(&bits, &shifted, sizeof bits);
+  const Real k = shifted - round_shift;
+  const Real t = ((y - k * pio2_1) - k * pio2_2) - k * pio2_3;
+  const Real t2 = t * t;
+  Real s = 1.0 - t2 * (1.0 / 272.0);  // sin: t (1 - t^2/(2.3) (1 - t^2/(4.5) (...))), to t^17
+  s = 1.0 - t2 * (1.0 / 210.0) * s;
+  s = 1.0 - t2 * (1.0 / 156.0) * s;
+  s = 1.0 - t2 * (1.0 / 110.0) * s;
+  s = 1.0 - t2 * (1.0 / 72.0) * s;
+  s = 1.0 - t2 * (1.0 / 42.0) * s;
+  s = 1.0 - t2 * (1.0 / 20.0) * s;
+  s = 1.0 - t2 * (1.0 / 6.0) * s;
+  s = t * s;
+  Real c = 1.0 - t2 * (1.0 / 306.0);  // cos: 1 - t^2/(1.2) (1 - t^2/(3.4) (...)), to t^18
+  c = 1.0 - t2 * (1.0 / 240.0) * c;
+  c = 1.0 - t2 * (1.0 / 182.0) * c;
+  c = 1.0 - t2 * (1.0 / 132.0) * c;
+  c = 1.0 - t2 * (1.0 / 90.0) * c;
+  c = 1.0 - t2 * (1.0 / 56.0) * c;
+  c = 1.0 - t2 * (1.0 / 30.0) * c;
+  c = 1.0 - t2 * (1.0 / 12.0) * c;
+  c = 1.0 - t2 * (1.0 / 2.0) * c;
+  // quadrant k mod 4 (the low bits of the shifted sum): (sin y, cos y) = (s, c), (c, -s),
+  // (-s, -c), (-c, s)
+  const bool swap = bits & 1u, negate_sin = bits & 2u, negate_cos = ((bits + 1u) & 2u) != 0;
+  const Real sin_t = swap ? c : s, cos_t = swap ? s : c;
+  sin_y = negate_sin ? -sin_t : sin_t;
+  cos_y = negate_cos ? -cos_t : cos_t;
+}
+
+/// Beyond the exact reduction of sin_cos(); no argument of the ground kernel comes near it.
+inline constexpr Real sin_cos_limit = 524288.0;  // 2^19
+}  // namespace lane_math
+
+/// exp(z) per lane: exp(Re z) (cos Im z + i sin Im z) by the polynomials of lane_math. Lanes
+/// with |Im z| >= 2^19 are recomputed with std::exp.
+inline CL exp(const CL& z) {
   CL o;
   bool far = false;
   RAILVIB_LANES {
-    // real part
-    const Real x = z.re[l] < -1400.0 ? -1400.0 : (z.re[l] > 1400.0 ? 1400.0 : z.re[l]);  // 2^(n/2) stays normal
-    const Real n = (x * log2e + round_shift) - round_shift;
-    const Real r = (x - n * ln2_hi) - n * ln2_lo;
-    Real p = 1.0 + r * (1.0 / 13.0);  // reciprocals folded at compile time: no division
-    p = 1.0 + r * (1.0 / 12.0) * p;
-    p = 1.0 + r * (1.0 / 11.0) * p;
-    p = 1.0 + r * (1.0 / 10.0) * p;
-    p = 1.0 + r * (1.0 / 9.0) * p;
-    p = 1.0 + r * (1.0 / 8.0) * p;
-    p = 1.0 + r * (1.0 / 7.0) * p;
-    p = 1.0 + r * (1.0 / 6.0) * p;
-    p = 1.0 + r * (1.0 / 5.0) * p;
-    p = 1.0 + r * (1.0 / 4.0) * p;
-    p = 1.0 + r * (1.0 / 3.0) * p;
-    p = 1.0 + r * (1.0 / 2.0) * p;
-    p = 1.0 + r * p;
-    const Real n1 = (0.5 * n + round_shift) - round_shift, n2 = n - n1;
-    const Real magnitude = p * two_to(n1) * two_to(n2);
-    // imaginary part
-    const Real y = z.im[l];
-    far = far || !(std::abs(y) < 524288.0);
-    const Real shifted = y * two_over_pi + round_shift;
-    std::uint64_t bits;
-    std::memcpy(&bits, &shifted, sizeof bits);
-    const Real k = shifted - round_shift;
-    const Real t = ((y - k * pio2_1) - k * pio2_2) - k * pio2_3;
-    const Real t2 = t * t;
-    Real s = 1.0 - t2 * (1.0 / 272.0);  // sin: t (1 - t^2/(2.3) (1 - t^2/(4.5) (...))), to t^17
-    s = 1.0 - t2 * (1.0 / 210.0) * s;
-    s = 1.0 - t2 * (1.0 / 156.0) * s;
-    s = 1.0 - t2 * (1.0 / 110.0) * s;
-    s = 1.0 - t2 * (1.0 / 72.0) * s;
-    s = 1.0 - t2 * (1.0 / 42.0) * s;
-    s = 1.0 - t2 * (1.0 / 20.0) * s;
-    s = 1.0 - t2 * (1.0 / 6.0) * s;
-    s = t * s;
-    Real c = 1.0 - t2 * (1.0 / 306.0);  // cos: 1 - t^2/(1.2) (1 - t^2/(3.4) (...)), to t^18
-    c = 1.0 - t2 * (1.0 / 240.0) * c;
-    c = 1.0 - t2 * (1.0 / 182.0) * c;
-    c = 1.0 - t2 * (1.0 / 132.0) * c;
-    c = 1.0 - t2 * (1.0 / 90.0) * c;
-    c = 1.0 - t2 * (1.0 / 56.0) * c;
-    c = 1.0 - t2 * (1.0 / 30.0) * c;
-    c = 1.0 - t2 * (1.0 / 12.0) * c;
-    c = 1.0 - t2 * (1.0 / 2.0) * c;
-    // quadrant k mod 4: (sin y, cos y) = (s, c), (c, -s), (-s, -c), (-c, s)
-    const bool swap = bits & 1u, negate_sin = bits & 2u, negate_cos = ((bits + 1u) & 2u) != 0;
-    const Real sin_y = swap ? c : s, cos_y = swap ? s : c;
-    o.re[l] = magnitude * (negate_cos ? -cos_y : cos_y);
-    o.im[l] = magnitude * (negate_sin ? -sin_y : sin_y);
+    Real sin_y, cos_y;
+    lane_math::sin_cos(z.im[l], sin_y, cos_y);
+    const Real magnitude = lane_math::exp_real(z.re[l]);
+    o.re[l] = magnitude * cos_y;
+    o.im[l] = magnitude * sin_y;
+    far = far || !(std::abs(z.im[l]) < lane_math::sin_cos_limit);
   }
   if (far)
-    RAILVIB_LANES if (!(std::abs(z.im[l]) < 524288.0)) o.set(l, std::exp(z.at(l)));
+    RAILVIB_LANES if (!(std::abs(z.im[l]) < lane_math::sin_cos_limit)) o.set(l, std::exp(z.at(l)));
   return o;
+}
+
+/// exp(z) and exp(-z) per lane, sharing the sine and cosine (for |Re z| small enough that
+/// neither overflows, as in cosh and sinh).
+inline void exp_pair(const CL& z, CL& e, CL& inverse) {
+  bool far = false;
+  RAILVIB_LANES {
+    Real sin_y, cos_y;
+    lane_math::sin_cos(z.im[l], sin_y, cos_y);
+    const Real up = lane_math::exp_real(z.re[l]), down = lane_math::exp_real(-z.re[l]);
+    e.re[l] = up * cos_y;
+    e.im[l] = up * sin_y;
+    inverse.re[l] = down * cos_y;
+    inverse.im[l] = -(down * sin_y);
+    far = far || !(std::abs(z.im[l]) < lane_math::sin_cos_limit);
+  }
+  if (far)
+    RAILVIB_LANES if (!(std::abs(z.im[l]) < lane_math::sin_cos_limit)) {
+      e.set(l, std::exp(z.at(l)));
+      inverse.set(l, std::exp(-z.at(l)));
+    }
 }
 
 /// sinh(z)/z per lane (see sinhc()), by its Taylor series alone: for |Re z| + |Im z| < 1.
@@ -355,7 +390,8 @@ inline CL sinhc(const CL& z) {
     all_small = all_small && small[l];
   }
   if (all_small) return series;
-  const CL e = exp(z), inverse = 1.0 / e;
+  CL e, inverse;
+  exp_pair(z, e, inverse);
   return select(small, series, ((e - inverse) * 0.5) / z);
 }
 

@@ -65,16 +65,14 @@ inline CL decaying_root(const RL& kappa, Complex k, Real omega) {
     // principal_sqrt(), without its branches
     const Real r = std::sqrt(x * x + y * y);
     const Real t = std::sqrt(0.5 * (r + std::abs(x)));
-    const Real other = (x >= 0.0 ? y : std::abs(y)) / (2.0 * t);
-    Real re = x >= 0.0 ? t : other, im = x >= 0.0 ? other : std::copysign(t, y);
-    if (r == 0.0) re = im = 0.0;
-    if (re < 0.0) {
-      re = -re;
-      im = -im;
-    }
-    if (re == 0.0) im = std::abs(im) * sign;
+    const bool right = x >= 0.0;
+    const Real other = (right ? y : std::abs(y)) / (2.0 * t);
+    // r = 0: the root 0 (t = 0 made `other` 0/0). Re >= 0 by construction, so the scalar
+    // code's flip of a negative real part never applies.
+    const Real re = r == 0.0 ? 0.0 : (right ? t : other);
+    const Real im = r == 0.0 ? 0.0 : (right ? other : std::copysign(t, y));
     o.re[l] = re;
-    o.im[l] = im;
+    o.im[l] = re == 0.0 ? std::abs(im) * sign : im;
   }
   return o;
 }
@@ -108,14 +106,26 @@ struct LayerWaves {
   Real q;
 };
 
-/// cosh(x) and s sinh(x)/x (CentredValues::hyperbolic()): the series where |x|_1 < 1.
+/// cosh(x) and s sinh(x)/x (CentredValues::hyperbolic(); |Re x| <= 1 here): the series of
+/// sinh(x)/x where |x|_1 < 1, each form computed only if a lane needs it.
 inline void hyperbolic(const CL& x, Real s, CL& cosh_x, CL& sinh_x_over) {
-  const CL e = railvib::detail::exp(x), inverse = 1.0 / e;
+  CL e, inverse;
+  railvib::detail::exp_pair(x, e, inverse);
   cosh_x = 0.5 * (e + inverse);
   bool small[lanes];
+  bool any_small = false, all_small = true;
   const RL size = railvib::detail::magnitude_l1(x);
-  for (int l = 0; l < lanes; ++l) small[l] = size.v[l] < 1.0;
-  sinh_x_over = railvib::detail::select(small, s * railvib::detail::sinhc_series(x), s * ((0.5 * (e - inverse)) / x));
+  for (int l = 0; l < lanes; ++l) {
+    small[l] = size.v[l] < 1.0;
+    any_small = any_small || small[l];
+    all_small = all_small && small[l];
+  }
+  if (all_small) {
+    sinh_x_over = s * railvib::detail::sinhc_series(x);
+    return;
+  }
+  const CL closed = s * ((0.5 * (e - inverse)) / x);
+  sinh_x_over = any_small ? railvib::detail::select(small, s * railvib::detail::sinhc_series(x), closed) : closed;
 }
 
 /// (sinh(a s)/a - sinh(b s)/b) / (a^2 - b^2) (sinh_over_divided_difference()); Na, Nb are
