@@ -95,6 +95,7 @@ def main():
            zip(rng.uniform(0.5, 3, 10), np.linspace(40e6, 400e6, 10), rng.uniform(0.25, 0.45, 10))]
     ground = rv.LayeredGround([rv.Layer(*p) for p in ten], rv.HalfSpace(1e9, 0.3, 2200.0, 0.03))
     profile("10 layers + half-space", ground, ten, (1e9, 0.3, 2200.0, 0.03), n=50_000)
+    profile("10 layers + half-space", ground, ten, (1e9, 0.3, 2200.0, 0.03), n=50_000, table=True)
 
 
 if __name__ == "__main__":

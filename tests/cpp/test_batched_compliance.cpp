@@ -94,11 +94,12 @@ TEST(batched_compliance_equals_the_scalar_method) {
                 which, worst.relative, worst.beyond_noise);
     // The lanes' arithmetic is the scalar one; exp, sin and cos (1-2 ulp from libm's) and
     // sinh(z)/z (its series taken further) differ by a few 1e-16, which the condensations
-    // amplify as they amplify any rounding. So: within 1e-14 where G is well conditioned (the
-    // Table 2 ground, the bare half-space, the rigid base: measured below 4e-15), and within
-    // four times G's own rounding noise (measured: 1.5 times) near sharp poles (three layers with a lightly damped stiff
-    // one at 200-400 Hz; an undamped layer), where the scalar G moves by up to 1e-11 for an
-    // ulp of kappa.
+    // amplify as they amplify any rounding. So: within 1e-14 where G is well conditioned
+    // (the Table 2 ground, the bare half-space, the rigid base; measured below 5e-15 here,
+    // 6e-15 on a sweep of 800 frequencies), and within four times G's own rounding noise
+    // (measured: 1.5 times) near sharp poles (three layers with a lightly damped stiff one at
+    // 200-400 Hz; an undamped layer), where the scalar G moves by up to 1e-11 for an ulp of
+    // kappa.
     CHECK(worst.beyond_noise <= 4.0);
     if (which < 3) CHECK(worst.relative <= 1e-14);
   }

@@ -45,6 +45,9 @@
 /// kappa_T = max(1e4 k_hi, 1e3 / h_min) makes both far below 1e-8; the deviation is measured
 /// from kappa_T G(kappa_T) against (kappa_T / 2) G(kappa_T / 2) and reported.
 ///
+/// Evaluation: the 33 points of a panel go to G together, as one batch of the lanes evaluator
+/// (batched_compliance.hpp: four wavenumbers per operation).
+///
 /// What is stored. F = G, except for the static ground on a half-space (omega = 0), where G
 /// = C_0 / kappa + O(1) at kappa -> 0 (no finite settlement) and F = kappa G, smooth at 0, is
 /// tabulated instead; F(0) = C_0 = (1 - nu) / mu of the half-space.
