@@ -122,6 +122,23 @@ def test_no_nan_or_inf_on_the_railway_grid():
         assert finite.all(), name
 
 
+def test_a_run_of_one_frequency_equals_the_points_one_at_a_time():
+    # A run of one frequency is evaluated in lanes of four (batched_compliance.hpp); a single
+    # point by the scalar kernel. Table 2 ground, kappa over [0, 50] rad/m with the branch
+    # points omega/c of both materials.
+    ground = rv.presets.ground("sheng2004")
+    for f in (0.5, 16.0, 80.0, 400.0):
+        w = TWO_PI * f
+        branch = [w / c for c in (ground.layers[0].p_wave_speed, ground.layers[0].s_wave_speed,
+                                  ground.halfspace.p_wave_speed, ground.halfspace.s_wave_speed)]
+        kappa = np.concatenate([np.linspace(0.0, 50.0, 201), branch])
+        run = ground.surface_compliance(kappa, f)
+        single = np.array([ground.surface_compliance(k, f) for k in kappa])
+        # 1e-14: the batch's exp, sin and cos differ from libm's by an ulp or two, which the
+        # condensation amplifies to at most ~6e-15 on this ground (tests/cpp measures it).
+        assert np.max(np.abs(run - single) / np.abs(single)) <= 1e-14
+
+
 def test_rigid_base_has_no_singular_point():
     ground = rv.LayeredGround([rv.Layer(3.0, **SOFT, loss_factor=0.05)], None)
     assert np.isfinite(ground.surface_compliance(0.0, 0.0))

@@ -371,16 +371,16 @@ inline void exp_pair(const CL& z, CL& e, CL& inverse) {
     }
 }
 
-/// sinh(z)/z per lane (see sinhc()), by its Taylor series alone: for |Re z| + |Im z| < 1.
-/// sinh(z)/z per lane: the Taylor series where |Re z| + |Im z| < 1 (to z^18/19!: the next
-/// term is below 1/21! ~ 2e-20 of the sum), else (exp(z) - exp(-z)) / (2z), which cancels by
-/// less than a factor 2 there.
+/// sinh(z)/z per lane by its Taylor series to z^18/19!, for |Re z| + |Im z| < 1 (then
+/// |z| < 1 and the next term is below 1/21! ~ 2e-20 of the sum).
 inline CL sinhc_series(const CL& z) {
   const CL z2 = z * z;
   CL series = 1.0 + z2 * (1.0 / 342.0);
   for (Real d : {272.0, 210.0, 156.0, 110.0, 72.0, 42.0, 20.0, 6.0}) series = 1.0 + (z2 * (1.0 / d)) * series;
   return series;
 }
+/// sinh(z)/z per lane: the series where |Re z| + |Im z| < 1, else (exp(z) - exp(-z)) / (2z),
+/// which cancels by less than a factor 2 there.
 inline CL sinhc(const CL& z) {
   const CL series = sinhc_series(z);
   bool small[lanes];
@@ -396,3 +396,5 @@ inline CL sinhc(const CL& z) {
 }
 
 }  // namespace railvib::detail
+
+#undef RAILVIB_LANES
