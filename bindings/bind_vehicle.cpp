@@ -36,7 +36,7 @@ struct Coupling {
 Coupling read_coupling(const RealArray& omega, Real speed, const RealArray& positions, const IndexArray& distance_index,
                        const RealArray& contact_compliance,
                        const std::vector<std::pair<std::size_t, ComplexArray>>& blocks,
-                       const RealArray& table_frequency, const ComplexArray& table) {
+                       const RealArray& table_frequency, const ComplexArray& table, const RealArray& table_breaks) {
   Coupling out;
   const std::size_t n = out.n = length_of(omega, "omega"), M = out.M = length_of(positions, "positions");
   if (!(std::isfinite(speed) && speed > 0.0)) throw std::invalid_argument("speed [m/s] must be finite and > 0");
@@ -68,6 +68,21 @@ Coupling read_coupling(const RealArray& omega, Real speed, const RealArray& posi
       throw std::invalid_argument("table_frequency must be positive and increasing");
     out.rail.log_frequency.push_back(std::log(f));
   }
+  // the breaks: increasing, inside the table, none on a row (each piece between them holds a row)
+  const std::size_t breaks = length_of(table_breaks, "table_breaks");
+  std::size_t row = 0;
+  for (std::size_t b = 0; b < breaks; ++b) {
+    const Real f = table_breaks.data()[b];
+    if (!(f > table_frequency.data()[0] && f < table_frequency.data()[rows - 1]) ||
+        (b > 0 && !(f > table_breaks.data()[b - 1])))
+      throw std::invalid_argument("table_breaks [Hz] must be increasing and strictly inside the table's frequencies");
+    const std::size_t below = row;
+    while (row < rows && table_frequency.data()[row] < f) ++row;
+    if (row == below || table_frequency.data()[row] == f)
+      throw std::invalid_argument("table_breaks [Hz]: every piece of the table between breaks must hold a row, "
+                                  "and no break may equal a table frequency");
+    out.rail.log_breaks.push_back(std::log(f));
+  }
   train.validate(out.rail.distances);
   return out;
 }
@@ -79,9 +94,9 @@ void register_vehicle(py::module_& m) {
       "coupling_matrices",
       [](const RealArray& omega, Real speed, const RealArray& positions, const IndexArray& distance_index,
          const RealArray& contact_compliance, const std::vector<std::pair<std::size_t, ComplexArray>>& blocks,
-         const RealArray& table_frequency, const ComplexArray& table) {
+         const RealArray& table_frequency, const ComplexArray& table, const RealArray& table_breaks) {
         const Coupling k = read_coupling(omega, speed, positions, distance_index, contact_compliance, blocks,
-                                         table_frequency, table);
+                                         table_frequency, table, table_breaks);
         const std::size_t n = k.n, M = k.M;
         py::array_t<Complex> C({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M), static_cast<py::ssize_t>(M)});
         py::array_t<Complex> e({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
@@ -100,15 +115,17 @@ void register_vehicle(py::module_& m) {
       },
       py::arg("omega"), py::arg("speed"), py::arg("positions"), py::arg("distance_index"),
       py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
-      "(C (n_omega, M, M), e (n_omega, M)): Sigma_T + Sigma_R + diag(1/k_H) and exp(-i Omega a / c) (Eq. 22)");
+      py::arg("table_breaks") = RealArray(0),
+      "(C (n_omega, M, M), e (n_omega, M)): Sigma_T + Sigma_R + diag(1/k_H) and exp(-i Omega a / c) (Eq. 22); "
+      "the table interpolated within the pieces between table_breaks [Hz] (where w_R jumps)");
 
   m.def(
       "reduced_forces",
       [](const RealArray& omega, Real speed, const RealArray& positions, const IndexArray& distance_index,
          const RealArray& contact_compliance, const std::vector<std::pair<std::size_t, ComplexArray>>& blocks,
-         const RealArray& table_frequency, const ComplexArray& table) {
+         const RealArray& table_frequency, const ComplexArray& table, const RealArray& table_breaks) {
         const Coupling k = read_coupling(omega, speed, positions, distance_index, contact_compliance, blocks,
-                                         table_frequency, table);
+                                         table_frequency, table, table_breaks);
         const std::size_t n = k.n, M = k.M;
         py::array_t<Complex> Q({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
         Complex* q_out = Q.mutable_data();
@@ -123,6 +140,7 @@ void register_vehicle(py::module_& m) {
       },
       py::arg("omega"), py::arg("speed"), py::arg("positions"), py::arg("distance_index"),
       py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
+      py::arg("table_breaks") = RealArray(0),
       "Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)");
 
   m.def(

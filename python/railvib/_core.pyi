@@ -233,9 +233,11 @@ def coupling_matrices(
     blocks: Sequence[tuple[int, ArrayLike]],
     table_frequency: ArrayLike,
     table: ArrayLike,
+    table_breaks: ArrayLike = ...,
 ) -> tuple[NDArray[numpy.complex128], NDArray[numpy.complex128]]:
     """(C (n_omega, M, M), e (n_omega, M)): Sigma_T + Sigma_R + diag(1/k_H) and exp(-i Omega a / c) (Eq. 22);
-    distance_index (M, M), blocks [(first axle, (n_omega, k, k))], table (n_table_frequency, n_distances)"""
+    distance_index (M, M), blocks [(first axle, (n_omega, k, k))], table (n_table_frequency, n_distances);
+    table_breaks [Hz] (none by default): where w_R jumps, the table interpolated within the pieces between them"""
 
 def reduced_forces(
     omega: ArrayLike,
@@ -246,6 +248,7 @@ def reduced_forces(
     blocks: Sequence[tuple[int, ArrayLike]],
     table_frequency: ArrayLike,
     table: ArrayLike,
+    table_breaks: ArrayLike = ...,
 ) -> NDArray[numpy.complex128]:
     """Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)"""
 

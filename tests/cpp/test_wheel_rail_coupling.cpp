@@ -1,5 +1,6 @@
 // The wheel-rail coupling of a train (paper Eq. 22): the interpolation of the rail table, one
 // axle against its closed form (Eq. 36), several axles against a dense solve assembled by hand.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -51,6 +52,43 @@ TEST(rail_table_interpolation_is_exact_for_cubics_in_log_frequency) {
   interpolation_weights(two, 0.25, w, count);
   CHECK(count == 2);
   CHECK_NEAR(w[0], 0.75, 1e-15);
+}
+
+TEST(rail_table_stencils_stay_within_their_piece_between_breaks) {
+  // A cubic on either side of a jump at ln f = 1.3 (rows either side of it, 1e-3 away, as
+  // the prediction puts them), another jump at 2.9: the interpolant is exact on both sides
+  // everywhere, in the gaps between a piece's last row and its break too (extrapolated
+  // there), which it cannot be if any stencil reached over a break.
+  std::vector<Real> grid;
+  for (int r = 0; r < 16; ++r) grid.push_back(0.3 * r);
+  const std::vector<Real> breaks{1.3, 2.9};
+  for (Real b : breaks) {
+    grid.push_back(b - 1e-3);
+    grid.push_back(b + 1e-3);
+  }
+  std::sort(grid.begin(), grid.end());
+  const auto piecewise = [&](Real x) {
+    if (x < breaks[0]) return 2.0 * x * x * x - 0.5 * x + 3.0;
+    if (x < breaks[1]) return -x * x * x + 4.0 * x * x - 7.0;
+    return 0.5 * x * x * x + x;
+  };
+  for (Real x = grid.front(); x <= grid.back(); x += 0.0173) {
+    Real w[4];
+    std::size_t count = 0;
+    const std::size_t first = interpolation_weights(grid, breaks, x, w, count);
+    CHECK(count == 4);
+    Real sum = 0.0;
+    for (std::size_t a = 0; a < count; ++a) sum += w[a] * piecewise(grid[first + a]);
+    CHECK_NEAR(sum, piecewise(x), 1e-9);
+  }
+  // a piece of two rows: linear in it
+  const std::vector<Real> short_grid{0.0, 1.0, 1.9, 2.1, 3.0, 4.0};
+  const std::vector<Real> two_breaks{1.5, 2.5};
+  Real w[4];
+  std::size_t count = 0;
+  const std::size_t first = interpolation_weights(short_grid, two_breaks, 2.0, w, count);
+  CHECK(count == 2 && first == 2);
+  CHECK_NEAR(w[0], 0.5, 1e-12);
 }
 
 TEST(one_axle_is_the_closed_form) {

@@ -183,13 +183,16 @@ class TrainModel:
 
     # ------------------------------------------------------------------ for the spectra
     def reduced_forces(self, omega: ArrayLike, speed: float, table_frequency: ArrayLike,
-                       table_values: ArrayLike) -> np.ndarray:
+                       table_values: ArrayLike, table_breaks: ArrayLike = ()) -> np.ndarray:
         """Q_l(Omega) = P_l(Omega) exp(-i beta a_l) for a unit harmonic (A = 1), (n, M).
 
         omega: excitation angular frequencies [rad/s], any sign, non-zero, |omega| inside the
         table; the rail receptances at the distinct distances are interpolated (4-point
         Lagrange in ln f, real and imaginary parts) from ``table_values`` (n_table,
-        n_distances) on the positive, increasing ``table_frequency`` [Hz]; the train receptance
+        n_distances) on the positive, increasing ``table_frequency`` [Hz], each stencil within
+        its piece of the table between the ``table_breaks`` [Hz] (excitation frequencies where
+        w_R jumps: an undamped track-ground wave met by the moving-load line, docs/model.md,
+        section 10; strictly inside the table, none on a row); the train receptance
         and the phases are exact at every omega. Substituting P = Q exp(i beta a) in Eq. 22
         gives Q = -e o C^-1 conj(e) with e_l = exp(-i beta a_l): the fast phase of the
         roughness along the train drops out of Q. C assembled and, up to
@@ -204,14 +207,14 @@ class TrainModel:
         the band levels of a Mk 3 (25 and 60 m/s, 5-20 m) came within 0.054 dB (linear) and
         0.015 dB (cubic) of 320 points per decade. The band integrals average what is left.
         """
-        arguments = self._coupling_arguments(omega, speed, table_frequency, table_values)
+        arguments = self._coupling_arguments(omega, speed, table_frequency, table_values, table_breaks)
         if self._positions.size <= ENGINE_SOLVE_ORDER:
             return _core.reduced_forces(**arguments)
         coupling, e = _core.coupling_matrices(**arguments)
         return -e * _solve(coupling, np.conj(e))
 
     def observation_forces(self, omega: ArrayLike, wavenumber: ArrayLike, speed: float, table_frequency: ArrayLike,
-                           table_values: ArrayLike) -> np.ndarray:
+                           table_values: ArrayLike, table_breaks: ArrayLike = ()) -> np.ndarray:
         """The forces of a unit harmonic (A = 1) as the ground at a fixed point sees them, (n, M):
         Q~_k with sum_l P_l(Omega) exp(-i beta* a_l) = sum_k Q~_k exp(i omega a_k / c), for
         excitation frequencies Omega [rad/s] (any sign, non-zero) and the wavenumbers beta*
@@ -226,18 +229,19 @@ class TrainModel:
         :meth:`reduced_forces`.
         """
         beta = np.ascontiguousarray(wavenumber, dtype=float)
-        coupling, _ = self._coupling(omega, speed, table_frequency, table_values)
+        coupling, _ = self._coupling(omega, speed, table_frequency, table_values, table_breaks)
         e = np.exp(-1j * beta[:, None] * self._positions[None, :])
         return -np.conj(e) * _solve(np.swapaxes(coupling, 1, 2), e)
 
-    def _coupling(self, omega, speed, table_frequency, table_values):
+    def _coupling(self, omega, speed, table_frequency, table_values, table_breaks=()):
         """(C (n, M, M), exp(-i Omega a / c) (n, M)) at excitation frequencies Omega [rad/s],
         assembled in the engine from the rail receptance table (see :meth:`reduced_forces`)."""
-        return _core.coupling_matrices(**self._coupling_arguments(omega, speed, table_frequency, table_values))
+        return _core.coupling_matrices(**self._coupling_arguments(omega, speed, table_frequency, table_values,
+                                                                  table_breaks))
 
-    def _coupling_arguments(self, omega, speed, table_frequency, table_values) -> dict:
+    def _coupling_arguments(self, omega, speed, table_frequency, table_values, table_breaks=()) -> dict:
         """What the engine assembles C from: the vehicles' receptance blocks, the contact
-        compliances, the axle positions and the rail receptance table."""
+        compliances, the axle positions and the rail receptance table with its breaks."""
         omega = np.ascontiguousarray(omega, dtype=float)
         f = omega / TWO_PI
         blocks, start = [], 0
@@ -249,7 +253,8 @@ class TrainModel:
         return dict(omega=omega, speed=float(speed), positions=self._positions,
                     distance_index=self._distance_index, contact_compliance=compliance, blocks=blocks,
                     table_frequency=np.ascontiguousarray(table_frequency, dtype=float),
-                    table=np.ascontiguousarray(table_values, dtype=complex))
+                    table=np.ascontiguousarray(table_values, dtype=complex),
+                    table_breaks=np.ascontiguousarray(table_breaks, dtype=float).reshape(-1))
 
     def predict(self, speed: float, distances: ArrayLike, roughness: RoughnessSpectrum, **options) -> Prediction:
         """Ground vibration at fixed points beside the track (paper Eq. 24-35):

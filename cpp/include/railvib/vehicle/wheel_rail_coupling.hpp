@@ -17,6 +17,11 @@
 /// distinct axle distances on positive frequencies, interpolated by 4-point Lagrange
 /// polynomials in ln f (conjugated for Omega < 0); Sigma_T is block diagonal (one block per
 /// vehicle, given at every Omega by the caller, which owns the vehicle models).
+/// The table may be cut into pieces at breaks: excitation frequencies where w_R jumps (an
+/// undamped track-ground wave met by the moving-load line, docs/model.md, section 10). On
+/// either side of a break w_R is analytic (the pole's residue wave is there or it is not), so
+/// the stencil of a frequency takes its rows from its own piece only, extrapolating over the
+/// small gap between the piece's last row and the break, and never straddles the jump.
 
 #include <algorithm>
 #include <cmath>
@@ -64,16 +69,37 @@ struct RailTable {
   std::vector<Real> log_frequency;  ///< ln f [Hz] of the rows, increasing
   const Complex* values;            ///< rows x distances, row-major
   std::size_t distances;
+  /// ln f of the breaks (increasing, each strictly between two rows): w_R jumps there
+  std::vector<Real> log_breaks = {};
 };
 
-/// 4-point Lagrange weights in ln f (2 or 3 points on a short table), clamped to its ends:
-/// the first row and the weights of rows first .. first + count - 1.
-inline std::size_t interpolation_weights(const std::vector<Real>& grid, Real x, Real* weight, std::size_t& count) {
-  count = std::min<std::size_t>(4, grid.size());
+/// The rows [begin, end) of the piece of `grid` between the breaks around x (the whole grid
+/// without breaks); a break equal to x counts as below it.
+inline void table_piece(const std::vector<Real>& grid, const std::vector<Real>& breaks, Real x, std::size_t& begin,
+                        std::size_t& end) {
+  const auto k = static_cast<std::size_t>(std::upper_bound(breaks.begin(), breaks.end(), x) - breaks.begin());
+  begin = k == 0 ? 0 : static_cast<std::size_t>(std::upper_bound(grid.begin(), grid.end(), breaks[k - 1]) - grid.begin());
+  end = k == breaks.size() ? grid.size()
+                           : static_cast<std::size_t>(std::lower_bound(grid.begin(), grid.end(), breaks[k]) - grid.begin());
+}
+
+/// 4-point Lagrange weights in ln f (2 or 3 points on a short piece), clamped to the table's
+/// ends, the rows taken from x's own piece between the breaks (extrapolated from its end rows
+/// over the gap to a break): the first row and the weights of rows first .. first + count - 1.
+inline std::size_t interpolation_weights(const std::vector<Real>& grid, const std::vector<Real>& breaks, Real x,
+                                         Real* weight, std::size_t& count) {
   x = std::clamp(x, grid.front(), grid.back());
-  const std::size_t first = railvib::detail::stencil_start(grid.data(), grid.size(), x, count);
+  std::size_t begin = 0, end = grid.size();
+  table_piece(grid, breaks, x, begin, end);
+  count = std::min<std::size_t>(4, end - begin);
+  const std::size_t first = begin + railvib::detail::stencil_start(grid.data() + begin, end - begin, x, count);
   railvib::detail::lagrange_weights(x, &grid[first], count, weight);
   return first;
+}
+
+/// The same on a table without breaks.
+inline std::size_t interpolation_weights(const std::vector<Real>& grid, Real x, Real* weight, std::size_t& count) {
+  return interpolation_weights(grid, {}, x, weight, count);
 }
 
 /// @brief C = Sigma_T + Sigma_R + diag(1/k_H) (M x M) and e (M) at node i of omega [rad/s]
@@ -88,7 +114,8 @@ void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real
     throw std::invalid_argument("excitation frequencies must be finite and non-zero");
   Real weight[4];
   std::size_t count = 0;
-  const std::size_t row = interpolation_weights(rail.log_frequency, std::log(std::abs(omega[i]) / (2.0 * pi)), weight, count);
+  const std::size_t row =
+      interpolation_weights(rail.log_frequency, rail.log_breaks, std::log(std::abs(omega[i]) / (2.0 * pi)), weight, count);
   const bool negative = omega[i] < 0.0;
   std::vector<Complex> local;
   std::vector<Complex>& at = scratch ? *scratch : local;
