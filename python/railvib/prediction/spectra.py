@@ -35,7 +35,16 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    Solved exactly at every quadrature node from the exact train receptance and phases, with
    the rail receptances at the distinct axle distances interpolated from ONE table on a
    logarithmic grid of positive excitation frequencies (``force_points_per_decade``; negative
-   Omega by conjugation). That table is the only call on the moving-load engine.
+   Omega by conjugation). That table is the only call on the moving-load engine. Where a
+   track-ground wave is undamped (it crosses the real wavenumber axis at f_u, +-beta_u: a
+   real zero of K_R), the moving-load lines meet it at Omega*/2pi = |f_u +- c beta_u / 2pi|
+   and w_R jumps there (by the pole's wave; on either side it is analytic): the table is cut
+   at each such crossing, with a row just either side of it, and every stencil takes its rows
+   from its own piece (:func:`_crossing_excitations`, :func:`_bracketed_rows`). Interpolated
+   across the jump, the slab's 63 Hz band at 60 m/s, 10 m, moved by 0.43 dB with where the
+   table's rows fell. The crossings are those of the waves the observation frequencies
+   follow, so those of the bands asked and their neighbours (a wave undamped far outside
+   them is not seen).
 2. Quadrature in beta* per observation frequency (dn = d beta* / 2 pi): the two-point
    Gauss-Legendre rule on cells, so that the node spacing is about ``k_s /
    quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the slowest
@@ -56,7 +65,10 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    apart). They are the zeros of 1/T_G, found at every observation frequency from its samples
    at the nodes and refined (:mod:`railvib.prediction.track_waves`); each one narrower than
    NARROW node spacings gets cells graded towards it on which the Gauss points are taken in
-   theta, beta* = a + |d| tan(theta), exact for its Lorentzian peak. Where none is narrow
+   theta, beta* = a + |d| tan(theta), exact for its Lorentzian peak. Where the forces jump
+   (Omega = +-Omega*, item 1) cells end too, at beta* = (+-Omega* - omega) / c: the rule is
+   fourth order on smooth cells only (the slab at 60 m/s, 63 Hz, 10 m: 0.108 dB off 4 x the
+   nodes and frequencies without those edges, 0.076 with them). Where none is narrow
    the rule is the ordinary one, node for node (the ballasted tracks of the paper have only
    marginal ones, 1.8-2 spacings wide, e.g. at 65-90 Hz under the heavier track).
 3. Observation frequencies: the smooth ground and force factors
@@ -75,10 +87,11 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    ``c / (16 x axle span)`` before the band integration (trapezoid with the edges inserted).
 4. The error estimate per band (``Prediction.level_error``): a third of the change of the
    band level when the factors are interpolated through every other observation frequency
-   only, at least ERROR_FLOOR (the accuracy the defaults are validated to, which covers what
-   that difference cannot see); inf where a track-ground wave crosses the real axis in the
-   band (its energy is then unbounded in the model: UndampedWaveWarning, docs/model.md,
-   section 11).
+   only, plus a third of its change when the forces read every other row of the
+   rail-receptance table (each piece's end rows kept), at least ERROR_FLOOR (the accuracy
+   the defaults are validated to, which covers what those differences cannot see); inf
+   where a track-ground wave crosses the real axis in the band (its energy is then
+   unbounded in the model: UndampedWaveWarning, docs/model.md, section 11).
 """
 
 from __future__ import annotations
@@ -126,10 +139,11 @@ class CoupledModel(Protocol):
     def rail_receptance_table(self, positive_frequency, speed, threads: int = 1) -> np.ndarray: ...
 
 
-    def reduced_forces(self, omega, speed, table_frequency, table_values) -> np.ndarray: ...
+    def reduced_forces(self, omega, speed, table_frequency, table_values, table_breaks=()) -> np.ndarray: ...
 
 
-    def observation_forces(self, omega, wavenumber, speed, table_frequency, table_values) -> np.ndarray: ...
+    def observation_forces(self, omega, wavenumber, speed, table_frequency, table_values,
+                           table_breaks=()) -> np.ndarray: ...
 
 
 #: Band centres the prediction can compute [Hz] (IEC 61260-1 base-10): 1 to 250 Hz.
@@ -194,8 +208,9 @@ class Prediction:
     Rayleigh speed" or "supercritical" (:func:`speed_regime`), with slowest_wave_speed (the
     slowest Rayleigh speed) and slowest_shear_speed [m/s] compared.
     level_error (n_receivers, n_bands): the estimated discretisation error of level_total and
-    exposure_total [dB] (from the interpolation between observation frequencies; inf in a
-    band whose energy is unbounded in the model: see undamped_waves).
+    exposure_total [dB] (from the interpolation between observation frequencies and in the
+    rail-receptance table; inf in a band whose energy is unbounded in the model: see
+    undamped_waves).
     undamped_waves: (frequency [Hz], wavenumber [rad/m]) of each track-ground wave that crosses
     the real wavenumber axis (:class:`railvib.UndampedWaveWarning`).
     """
@@ -507,11 +522,15 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         coarse = np.concatenate([[coarse[0] ** 2 / coarse[1]], coarse, [coarse[-1] ** 2 / coarse[-2]]])
     ends = TWO_PI * c * np.array([n_lo, n_hi])
 
-    def rule(f, waves=()):
-        """The beta* nodes at f restricted to where P_z > 0: (beta*, weight, Omega)."""
+    def rule(f, waves=(), jumps=()):
+        """The beta* nodes at f restricted to where P_z > 0: (beta*, weight, Omega). ``jumps``:
+        excitation frequencies [Hz] > 0 where the forces jump (the crossings of undamped
+        track-ground waves, :func:`_crossing_excitations`): cell edges there too."""
         omega = TWO_PI * f
-        # P_z = 0 outside [n_lo, n_hi]: Omega = omega + c beta* = +-2 pi c n there, cell edges
-        breaks = np.abs(np.concatenate([ends - omega, -ends - omega])) / c
+        # P_z = 0 outside [n_lo, n_hi]: Omega = omega + c beta* = +-2 pi c n there, cell edges;
+        # and the forces jump at Omega = +-2 pi F (the rule is fourth order on smooth cells only)
+        ends_and_jumps = np.concatenate([ends, TWO_PI * np.asarray(jumps, dtype=float)])
+        breaks = np.abs(np.concatenate([ends_and_jumps - omega, -ends_and_jumps - omega])) / c
         beta_star, weight = _nodes(omega, c, slow, y_min, y_max, settings.quadrature_points, breaks, waves)
         big_omega = omega + c * beta_star
         n = np.abs(big_omega) / (TWO_PI * c)
@@ -529,18 +548,32 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         waves = _track_ground_waves(tg, f, np.abs(beta_star), transfer)
         narrow = [wave for wave in waves if wave.narrow]
         if narrow:
-            old = np.abs(beta_star)
+            old = beta_star
             beta_star, weight, big_omega = rule(f, narrow)
-            magnitude = np.abs(beta_star)
-            order = np.argsort(old)
-            at = np.clip(np.searchsorted(old[order], magnitude), 0, old.size - 1)
-            known = old[order][at] == magnitude
-            rows = np.empty((magnitude.size, y.size), dtype=complex)
-            rows[known] = U[order][at[known]]
-            if not np.all(known):
-                rows[~known] = _ground_displacement(tg, magnitude[~known], y, f, settings.ground_tolerance)
-            U = rows
+            U = reused(f, old, U, beta_star)
         return _Observation(float(f), beta_star, weight, big_omega, U, u_qs, tuple(waves))
+
+    def reused(f, old, U, beta_star):
+        """U at the nodes beta_star at f, taken from U at the nodes ``old`` where |beta*| is
+        the same, computed where it is new."""
+        old, magnitude = np.abs(old), np.abs(beta_star)
+        order = np.argsort(old)
+        at = np.clip(np.searchsorted(old[order], magnitude), 0, old.size - 1)
+        known = old[order][at] == magnitude
+        rows = np.empty((magnitude.size, y.size), dtype=complex)
+        rows[known] = U[order][at[known]]
+        if not np.all(known):
+            rows[~known] = _ground_displacement(tg, magnitude[~known], y, f, settings.ground_tolerance)
+        return rows
+
+    def with_jumps(o, jumps):
+        """The observation ``o`` on a rule with cell edges where the forces jump (``jumps``,
+        excitation frequencies [Hz]): only the cells split there get new nodes."""
+        beta_star, weight, big_omega = rule(o.frequency, [wave for wave in o.waves if wave.narrow], jumps)
+        if np.array_equal(beta_star, o.beta_star):
+            return o
+        return _Observation(o.frequency, beta_star, weight, big_omega, reused(o.frequency, o.beta_star, o.U, beta_star),
+                            o.u_qs, o.waves)
 
     # 1. per coarse frequency (independent frequencies: threads, the engine releases the GIL):
     # the nodes, the ground at them, the track-ground waves; then more frequencies where a
@@ -556,20 +589,32 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
             shown.update(shown.done, (shown.total or 0) + int(added.size))
             for o in _in_threads(lambda i: observe(added[i]), added.size, settings.threads, shown):
                 observations[o.frequency] = o
-    observations = sorted(observations.values(), key=lambda o: o.frequency)
+        observations = sorted(observations.values(), key=lambda o: o.frequency)
+        # where an undamped track-ground wave meets the moving-load lines the forces jump in
+        # Omega (the rail receptances do, :func:`_crossing_excitations`): cell edges at the
+        # beta* of each jump, found only now that every frequency has been seen
+        jumps = [frequency for frequency, _ in _crossing_excitations(observations, c)]
+        if jumps:
+            shown.update(shown.done, (shown.total or 0) + len(observations))
+            observations = _in_threads(lambda i: with_jumps(observations[i], jumps), len(observations),
+                                       settings.threads, shown)
     base = coarse
     coarse = np.array([o.frequency for o in observations])
     timing["ground"] = time.perf_counter() - t0
     timing["observation_frequencies"] = int(coarse.size)
     all_omega = np.concatenate([o.big_omega for o in observations])
 
-    # 2. one table of rail receptances at the distinct axle distances
+    # 2. one table of rail receptances at the distinct axle distances, cut where an undamped
+    # track-ground wave meets the moving-load lines (w_R jumps there)
     t0 = time.perf_counter()
     if all_omega.size:
-        table_frequency = _rail_receptance_frequencies(all_omega, settings)
+        table_frequency, table_breaks = _bracketed_rows(_rail_receptance_frequencies(all_omega, settings),
+                                                        _crossing_excitations(observations, c))
         with progress.task("rail receptances", total=int(table_frequency.size), unit="frequencies") as shown, \
                 _engine_progress(shown):
             table = model.rail_receptance_table(table_frequency, c, threads=settings.threads)
+        # every other row of each piece (its end rows kept): the table's error estimate
+        coarser = _every_other_row(table_frequency, table_breaks)
     timing["rail_receptances"] = time.perf_counter() - t0
     timing["rail_receptance_frequencies"] = int(table_frequency.size) if all_omega.size else 0
 
@@ -599,11 +644,15 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         merged = np.empty((qs_frequency.size, y.size), dtype=complex)
         merged[0::2], merged[1::2] = u_qs, np.array(extra).reshape(middle.size, y.size)
         u_qs = merged
+    # D with the forces read from every other row of the table too (its error estimate)
+    D_coarser = np.zeros_like(D)
     for i, o in enumerate(observations):
         if o.beta_star.size == 0:
             continue
         t0 = time.perf_counter()
-        Q = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency, table)   # (n_nodes, M)
+        Q = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency, table, table_breaks)   # (n, M)
+        Q_coarser = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency[coarser], table[coarser],
+                                             table_breaks)
         t_force += time.perf_counter() - t0
         t0 = time.perf_counter()
         psd = roughness.two_sided_psd(o.big_omega / (TWO_PI * c))
@@ -611,6 +660,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         amp = np.abs(o.U) ** 2 * w[:, None]                                   # (n_nodes, n_y)
         # D_lm of every receiver in one batched product (BLAS)
         D[i] = np.matmul((Q[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(Q))
+        D_coarser[i] = np.matmul((Q_coarser[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(Q_coarser))
         t_sum += time.perf_counter() - t0
     timing.update(forces=t_force, quadrature=t_sum)
 
@@ -655,8 +705,12 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
                                            rest[every_other], x_qs[every_other_qs], u_qs[every_other_qs]))
     else:
         sparse = dynamic + quasi
+    # the dynamic part from the table through every other row (predict: level_error)
+    coherent, rest = _coherent_part(D_coarser)
+    rest = np.add.reduceat(rest.reshape(rest.shape[:2] + (-1,))[..., order], starts, axis=-1)
+    coarser_table = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)[0] + quasi
     timing["array_factor"] = time.perf_counter() - t0
-    return _SpectraResult(fine, dynamic, quasi, timing, sparse, _crossings(observations))
+    return _SpectraResult(fine, dynamic, quasi, timing, sparse, _crossings(observations), coarser_table)
 
 
 def _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs):
@@ -693,8 +747,9 @@ def _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u
 class _SpectraResult:
     """What :func:`_spectra` computes: the fine frequency grid [Hz], dynamic and quasi-static
     P_w (n_y, n_f) [m^2/Hz^2], a timing breakdown [s], the total P_w interpolated through
-    every other coarse frequency (the error estimate) and the undamped crossings (frequency
-    [Hz], wavenumber [rad/m]) of track-ground waves."""
+    every other coarse frequency (the error estimate), the undamped crossings (frequency
+    [Hz], wavenumber [rad/m]) of track-ground waves and the total P_w with the forces read
+    from every other row of the rail-receptance table (the table's error estimate)."""
 
     frequency: np.ndarray
     dynamic: np.ndarray
@@ -702,20 +757,109 @@ class _SpectraResult:
     timing: dict
     sparse: np.ndarray
     crossings: tuple
+    coarser_table: np.ndarray
+
+
+def _crossing_brackets(observations) -> list:
+    """(left, right, wave, match): a track-ground ``wave`` at the observation ``left`` whose
+    counterpart ``match`` at the next one, ``right``, has a decay of the other sign (it
+    crossed the real axis in between)."""
+    found = []
+    for left, right in zip(observations[:-1], observations[1:]):
+        for wave in left.waves:
+            match = _counterpart(wave, right.waves)
+            if match is not None and np.sign(match.decay) != np.sign(wave.decay):
+                found.append((left, right, wave, match))
+    return found
 
 
 def _crossings(observations) -> tuple:
     """(frequency [Hz], wavenumber [rad/m]) where a track-ground wave crosses the real axis
     between consecutive observation frequencies (its decay changes sign; linear in f)."""
     found = []
-    for left, right in zip(observations[:-1], observations[1:]):
-        for wave in left.waves:
-            match = _counterpart(wave, right.waves)
-            if match is not None and np.sign(match.decay) != np.sign(wave.decay):
-                t = wave.decay / (wave.decay - match.decay)
-                found.append((float(left.frequency + t * (right.frequency - left.frequency)),
-                              float(wave.wavenumber + t * (match.wavenumber - wave.wavenumber))))
+    for left, right, wave, match in _crossing_brackets(observations):
+        t = wave.decay / (wave.decay - match.decay)
+        found.append((float(left.frequency + t * (right.frequency - left.frequency)),
+                      float(wave.wavenumber + t * (match.wavenumber - wave.wavenumber))))
     return tuple(found)
+
+
+def _crossing_excitations(observations, speed: float) -> list:
+    """The excitation frequencies Omega*/2 pi [Hz] at which the moving-load lines meet an
+    undamped track-ground wave, each with the half-width of its bracket in ln f:
+    [(frequency, half-width)].
+
+    A wave that crosses the real axis at (f_u, +-beta_u) is a real zero of K_R(beta, omega)
+    (K_R is even in beta, and conj K_R(beta, omega) = K_R(-beta, -omega)): the zeros lie at
+    (+-beta_u, +-2 pi f_u). The moving-load line of Omega samples K_R at omega = Omega - c
+    beta, so it meets them at Omega* = +-2 pi f_u +- c beta_u, and the table, on |Omega|,
+    at |f_u +- c beta_u / 2 pi| (f_u - c beta_u / 2 pi < 0 when the speed exceeds the wave's
+    phase speed). The slab at 25 m/s: 86.70 -+ 6.81 Hz = 79.89 and 93.51 Hz. The crossing is
+    bracketed by the two observation frequencies between which the decay changes sign, and
+    so is Omega*: between the values of f +- c a / 2 pi at the two (a the wave's wavenumber
+    at each), taken as the half-width; the estimate is the linear one of :func:`_crossings`."""
+    found = []
+    for left, right, wave, match in _crossing_brackets(observations):
+        t = wave.decay / (wave.decay - match.decay)
+        for sign in (1.0, -1.0):
+            # the excitation frequency f + sign c a / 2 pi of the wave (f, a) at either end
+            lower = left.frequency + sign * speed * wave.wavenumber / TWO_PI
+            upper = right.frequency + sign * speed * match.wavenumber / TWO_PI
+            if lower * upper <= 0.0:
+                continue  # the bracket holds Omega* = 0: no table row there
+            estimate = abs(lower + t * (upper - lower))
+            half = max(abs(np.log(abs(lower) / estimate)), abs(np.log(abs(upper) / estimate)))
+            found.append((float(estimate), float(half)))
+    return sorted(found)
+
+
+#: The table's rows next to a crossing lie this many times the half-width of its bracket
+#: (in ln f) from the estimated crossing, and at least CROSSING_GAP: so both are on their own
+#: side of the true one. (The engine converges on either side to within 3e-6 of the slab's
+#: crossing in f: tests/test_moving_load.py.) The excitation frequencies between the
+#: estimate and the true crossing, a few 1e-4 in ln f, read the other side's extrapolation:
+#: the jump, over that width, moves a band's energy by far less than 0.01 dB.
+BRACKET_MARGIN = 1.5
+CROSSING_GAP = 1e-5
+
+
+def _bracketed_rows(grid: np.ndarray, crossings) -> tuple[np.ndarray, np.ndarray]:
+    """The rail-receptance table's frequencies [Hz] and its breaks [Hz] (the crossings inside
+    it): the logarithmic ``grid`` with a row either side of each crossing (``crossings``:
+    [(frequency, half-width)] from :func:`_crossing_excitations`) and the grid's rows within
+    half a grid spacing of it dropped, so that the rows of a piece next to a break are at
+    least about half a spacing apart (a stencil with two nearly coincident rows amplifies
+    the table's errors). A crossing whose bracket overlaps an earlier one's is not cut."""
+    x = np.log(grid)
+    if x.size < 2 or not crossings:
+        return grid, np.zeros(0)
+    h = float(np.min(np.diff(x)))
+    keep = np.ones(x.size, dtype=bool)
+    added, breaks = [], []
+    for frequency, half in crossings:
+        centre = np.log(frequency)
+        gap = min(max(BRACKET_MARGIN * half, CROSSING_GAP), 0.25 * h)
+        if not (x[0] < centre - gap and centre + gap < x[-1]):
+            continue
+        if added and centre - gap <= added[-1]:
+            continue
+        keep &= np.abs(x - centre) >= 0.5 * h
+        added += [centre - gap, centre + gap]
+        breaks.append(frequency)
+    if not breaks:
+        return grid, np.zeros(0)
+    return np.exp(np.sort(np.concatenate([x[keep], added]))), np.array(breaks)
+
+
+def _every_other_row(table_frequency: np.ndarray, breaks: np.ndarray) -> np.ndarray:
+    """Indices of every other row of each piece of the table between its breaks, the piece's
+    first and last rows kept (the coarser table of the error estimate)."""
+    piece = np.searchsorted(breaks, table_frequency)
+    rows = []
+    for k in np.unique(piece):
+        members = np.flatnonzero(piece == k)
+        rows.append(np.unique(np.append(members[::2], members[-1])))
+    return np.concatenate(rows)
 
 
 def _rail_receptance_frequencies(omega, settings: _Settings) -> np.ndarray:
@@ -730,7 +874,8 @@ def _rail_receptance_frequencies(omega, settings: _Settings) -> np.ndarray:
 def _rail_receptance_table(model, omega, speed: float, settings: _Settings):
     """The rail receptances w_R at the distinct axle distances on the grid of
     :func:`_rail_receptance_frequencies`: (table_frequency [Hz], table (n_table,
-    n_distances)), read by ``model.reduced_forces``."""
+    n_distances)), read by ``model.reduced_forces`` (the passby's: it does not follow the
+    track-ground waves, so it knows no crossings to cut the table at)."""
     table_frequency = _rail_receptance_frequencies(omega, settings)
     return table_frequency, model.rail_receptance_table(table_frequency, speed, threads=settings.threads)
 
@@ -1026,9 +1171,10 @@ def predict(model: CoupledModel, speed: float, distances: ArrayLike, roughness: 
 #: The level_error of a band is at least this [dB]: the accuracy of the default discretisation
 #: as validated against refined runs over every track preset, 25-83 m/s, 5-20 m, 1-80 Hz
 #: (bench/bench_convergence.py, docs/validation.md: at most 0.08 dB). What it covers, the
-#: estimate below cannot see: structure in frequency finer than the observation frequencies
-#: (the ground's waves beating at the farther receivers), the rail receptance table's
-#: interpolation (0.02 dB) and the beta* rule's (< 0.1 % on any peak it resolves).
+#: estimates below cannot see: structure in frequency finer than the observation frequencies
+#: (the ground's waves beating at the farther receivers) and the beta* rule's error (< 0.1 %
+#: on any peak it resolves). The rail-receptance table's interpolation is estimated (from
+#: its coarser half); it is within 0.02 dB at the default 40 rows per decade.
 ERROR_FLOOR = 0.1
 #: The interpolation in frequency errs ~ h^p (cubic Lagrange: p = 4 where the factors are
 #: resolved; measured p ~ 2 where they are barely so): through every other coarse point
@@ -1039,12 +1185,17 @@ ERROR_FRACTION = 1.0 / 3.0
 
 def _level_error(spectra: _SpectraResult, bands, energy) -> np.ndarray:
     """The estimated error of each band level [dB] (n_y, n_bands): ERROR_FRACTION of the change
-    when the factors are interpolated through every other coarse frequency only, at least
-    ERROR_FLOOR; infinite in a band that holds an undamped crossing of a track-ground wave
-    (with an UndampedWaveWarning: the band energy is unbounded there)."""
+    when the factors are interpolated through every other coarse frequency only, plus
+    ERROR_FRACTION of the change when the forces read every other row of the rail-receptance
+    table (its cubic errs ~h^4 where w_R is resolved, so the change is ~15 times its error;
+    a third holds down to p = 2), at least ERROR_FLOOR; infinite in a band that holds an
+    undamped crossing of a track-ground wave (with an UndampedWaveWarning: the band energy is
+    unbounded there)."""
     sparse = _band_energy(spectra.frequency, spectra.sparse, bands)
+    coarser_table = _band_energy(spectra.frequency, spectra.coarser_table, bands)
     with np.errstate(divide="ignore", invalid="ignore"):
-        change = np.abs(10.0 * np.log10(sparse / energy))
+        change = (np.abs(10.0 * np.log10(sparse / energy))
+                  + np.abs(10.0 * np.log10(coarser_table / energy)))
     error = np.where(energy > 0, np.maximum(ERROR_FRACTION * change, ERROR_FLOOR), ERROR_FLOOR)
     error = np.where(np.isfinite(error), error, np.inf)
     for f0, beta0 in spectra.crossings:

@@ -118,6 +118,7 @@ class TrainModel:
         self._distances, index = np.unique(positions[:, None] - positions[None, :], return_inverse=True)
         self._distance_index = index.reshape(positions.size, positions.size)
         self._contact = np.asarray(train.contact_stiffness, dtype=float)
+        self._last_blocks = None   # (omega's bytes, the vehicle blocks there): _vehicle_blocks
 
     @property
     def axle_positions(self) -> np.ndarray:
@@ -243,11 +244,7 @@ class TrainModel:
         """What the engine assembles C from: the vehicles' receptance blocks, the contact
         compliances, the axle positions and the rail receptance table with its breaks."""
         omega = np.ascontiguousarray(omega, dtype=float)
-        f = omega / TWO_PI
-        blocks, start = [], 0
-        for vehicle, block in self.train._vehicle_receptances(f):
-            blocks.append((start, np.ascontiguousarray(block, dtype=complex)))
-            start += vehicle.number_of_wheelsets
+        blocks = self._vehicle_blocks(omega)
         with np.errstate(divide="ignore"):
             compliance = np.where(np.isinf(self._contact), 0.0, 1.0 / self._contact)
         return dict(omega=omega, speed=float(speed), positions=self._positions,
@@ -255,6 +252,23 @@ class TrainModel:
                     table_frequency=np.ascontiguousarray(table_frequency, dtype=float),
                     table=np.ascontiguousarray(table_values, dtype=complex),
                     table_breaks=np.ascontiguousarray(table_breaks, dtype=float).reshape(-1))
+
+    def _vehicle_blocks(self, omega: np.ndarray) -> list:
+        """[(first axle, Sigma_W)] of the vehicles at the excitation frequencies omega [rad/s]
+        (n, k, k) each. The last call's are kept and returned again for the same omega: the
+        prediction assembles C twice at every node (its forces, and those of its table's error
+        estimate, read from every other row), and the vehicles' receptances cost more than
+        the assembly and the solve together."""
+        key = omega.tobytes()
+        last = self._last_blocks
+        if last is not None and last[0] == key:
+            return last[1]
+        blocks, start = [], 0
+        for vehicle, block in self.train._vehicle_receptances(omega / TWO_PI):
+            blocks.append((start, np.ascontiguousarray(block, dtype=complex)))
+            start += vehicle.number_of_wheelsets
+        self._last_blocks = (key, blocks)   # one assignment: another thread sees old or new
+        return blocks
 
     def predict(self, speed: float, distances: ArrayLike, roughness: RoughnessSpectrum, **options) -> Prediction:
         """Ground vibration at fixed points beside the track (paper Eq. 24-35):
