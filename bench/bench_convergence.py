@@ -13,9 +13,11 @@ largest |A - B| (the references' agreement), and whether level_error bounded |de
 everywhere; bands with an undamped track-ground wave (level_error inf, UndampedWaveWarning:
 their energy is unbounded in the model) are listed and left out of the maxima.
 ``--lattice`` reads the rail receptances of every run on one fixed lattice of excitation
-frequencies (10^(k/40) Hz), so that the three runs share their forces exactly: with it the
+frequencies (10^(k/40) Hz), so that the three runs share their forces: with it the
 comparison measures the beta* rule and the observation frequencies alone (the moving-load
-table's own convergence is not in it).
+table's own convergence is not in it). Where a track-ground wave is undamped (the slab),
+each run still adds its own rows either side of the crossings it estimates, so there the
+forces are shared to the table's accuracy only.
 
 ``python bench/bench_convergence.py [--quick] [--lattice] [--tracks NAME ...] [--speeds C ...]``
 (``--quick``: reference A only). A markdown table for docs/validation.md is printed at the end.
