@@ -58,6 +58,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <limits>
 #include <map>
@@ -117,7 +118,9 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     blocks_.resize(omegas_.size() * blocks_per_row_);
     ready_ = std::make_unique<std::atomic<bool>[]>(blocks_.size());
     for (std::size_t k = 0; k < blocks_.size(); ++k) ready_[k].store(false, std::memory_order_relaxed);
+    claimed_.assign(blocks_.size(), 0);
     integrals_.resize(omegas_.size());
+    row_claimed_.assign(omegas_.size(), 0);
     tails_.resize(omegas_.size());
   }
 
@@ -129,14 +132,14 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   std::size_t frequency_nodes() const { return omegas_.size(); }
   /// Nodes built so far (each one strip integral; plus one kappa-table per row touched).
   std::size_t nodes_built() const {
-    std::lock_guard<std::timed_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     std::size_t count = 0;
     for (const auto& b : blocks_) count += b.size();
     return count;
   }
 
-  /// The most threads a build of this table's blocks has run on so far (0: none built): at most
-  /// the thread_budget() of the calls that built them.
+  /// The most threads that have built this table's items at once so far (0: none built): at
+  /// most the thread_budget() of the calls that built them (the callers' own threads counted).
   std::size_t build_threads() const { return build_threads_.load(std::memory_order_relaxed); }
 
   /// Number of blocks (rows x blocks per row); block index = row * blocks_per_row + k.
@@ -145,7 +148,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   /// @brief The blocks built so far, for saving: their indices and `block` values each (the
   /// last block of a row, shorter, padded with zeros).
   std::pair<std::vector<std::size_t>, std::vector<Complex>> built_blocks() const {
-    std::lock_guard<std::timed_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     std::pair<std::vector<std::size_t>, std::vector<Complex>> out;
     for (std::size_t index = 0; index < blocks_.size(); ++index) {
       if (!ready_[index].load(std::memory_order_acquire)) continue;
@@ -158,7 +161,8 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
 
   /// @brief Blocks saved by built_blocks() of a table with the same ground, half-width,
   /// tolerance and grids (the caller's responsibility: railvib.ground.table_cache keys files
-  /// by all of them); blocks already built are kept. values: `block` per index.
+  /// by all of them); blocks already built, or being built by another thread, are kept.
+  /// values: `block` per index.
   /// @throws std::invalid_argument for an index out of range or a non-finite value
   void load_blocks(const std::size_t* index, std::size_t n, const Complex* values) {
     for (std::size_t q = 0; q < n; ++q) {
@@ -169,10 +173,10 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
         if (!std::isfinite(values[q * block + m].real()) || !std::isfinite(values[q * block + m].imag()))
           throw std::invalid_argument("block values must be finite");
     }
-    std::lock_guard<std::timed_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     for (std::size_t q = 0; q < n; ++q) {
       const std::size_t i = index[q];
-      if (ready_[i].load(std::memory_order_acquire)) continue;
+      if (ready_[i].load(std::memory_order_relaxed) || claimed_[i]) continue;
       const std::size_t first = (i % blocks_per_row_) * block, last = std::min(first + block, slowness_.size());
       blocks_[i].assign(values + q * block, values + q * block + (last - first));
       ready_[i].store(true, std::memory_order_release);
@@ -313,6 +317,30 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   }
 
   /// Builds every block the stencils will read.
+  ///
+  /// Concurrency. The callers (a moving-load call's OpenMP threads, each with its own load
+  /// frequencies) ask for small, mostly different sets of blocks, many times each (a Mk 3
+  /// prediction: ~650 builds of ~20 blocks and at most one new row each). So the table does
+  /// not build under one lock: every item of a build -- a block, a row's kappa-table, a
+  /// (row, octave) tail -- is absent, claimed by one thread (being built) or present. A
+  /// caller claims the absent blocks it needs, then the absent kappa-tables and tails they
+  /// need, builds what it claimed (outside the lock, on its share of the threads) and waits
+  /// for what others claimed; threads that need different items build them at the same
+  /// time, and none is built twice. The lock (mutex_) guards only this bookkeeping and the
+  /// installing of finished items; the work never runs under it.
+  ///
+  /// No deadlock: a thread waits only for items claimed by others, and only after building
+  /// every item of the same stage that it claimed itself; building a kappa-table waits for
+  /// nothing, a tail only for its row's kappa-table (present before the tail is claimed),
+  /// a block only for its row's kappa-table and tail. A waiting thread wakes when an item is
+  /// installed or released, and at least every 10 ms to check the interrupt (it may be the
+  /// caller's only thread that polls).
+  ///
+  /// Interrupts. Every item checks the interrupt before it starts (and each strip integral
+  /// inside it). A stop releases the thread's unfinished claims (waiting threads then claim
+  /// those items themselves, or stop too); its blocks are published only once all of them
+  /// are built, so an interrupted build leaves the table's blocks as they were (kappa-tables
+  /// and tails finished before the stop are kept, as they would be anyway).
   void ensure_blocks(const std::vector<Stencil>& stencils) const {
     std::vector<std::size_t> wanted;  // j * blocks_per_row_ + k
     for (const Stencil& st : stencils) {
@@ -326,110 +354,233 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     if (wanted.empty()) return;
     std::sort(wanted.begin(), wanted.end());
     wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-    // Another thread may be building blocks (seconds, on a cold table): wait in short steps
-    // and check the interrupt between them, so that a caller's thread waiting here still
-    // answers a stop (it may be the only one that polls).
-    std::unique_lock<std::timed_mutex> lock(mutex_, std::defer_lock);
-    while (!lock.try_lock_for(std::chrono::milliseconds(10))) check_interrupt();
-    std::vector<std::size_t> missing;
-    for (std::size_t index : wanted)
-      if (blocks_[index].empty()) missing.push_back(index);
-    if (missing.empty()) return;
-    std::vector<std::size_t> new_rows;  // rows whose kappa-table is needed and not kept
-    for (std::size_t index : missing) {
-      const std::size_t j = index / blocks_per_row_;
-      if (!integrals_[j] && (new_rows.empty() || new_rows.back() != j)) new_rows.push_back(j);
-    }
-    // Independent work (the exact ground is const and thread-safe): as many threads as the
-    // caller's budget allows (thread_budget.hpp: every core unless the caller shared them out),
-    // each taking the next item (items differ in cost: the rows' kappa-tables grow with
-    // omega). Every item checks the caller's interrupt first, so a stop ends the build within
-    // one item per thread (a group of one row's blocks; each strip integral checks too); the workers inherit the
-    // caller's Interrupt, and the first exception (Interrupted among them) is rethrown here
-    // once all have stopped. Nothing is published before every block is built, so an
-    // interrupted build leaves the table as it was (plus kappa-tables of rows, kept anyway).
-    Interrupt* const interrupt = current_interrupt();
-    const std::size_t budget = thread_budget();
-    const auto in_parallel = [this, interrupt, budget](std::size_t count, const auto& task) {
-      const std::size_t workers = std::min(count, budget);
-      if (workers > build_threads_.load(std::memory_order_relaxed)) build_threads_.store(workers);  // under mutex_
-      std::atomic<std::size_t> next{0};
-      std::atomic<bool> failed{false};
-      std::exception_ptr failure;
-      std::mutex failure_mutex;
-      const auto work = [&]() {
-        InterruptScope scope(interrupt);
-        try {
-          for (std::size_t k; !failed.load(std::memory_order_relaxed) && (k = next.fetch_add(1)) < count;) {
-            check_interrupt();
-            task(k);
-          }
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-          failed.store(true, std::memory_order_relaxed);
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      std::vector<std::size_t> mine;  // claimed now by this thread
+      std::size_t waiting = 0;        // claimed by others: kept in `wanted`
+      for (std::size_t index : wanted) {
+        if (ready_[index].load(std::memory_order_relaxed)) continue;  // written under the lock
+        if (claimed_[index]) {
+          wanted[waiting++] = index;
+          continue;
         }
-      };
-      std::vector<std::thread> threads;
-      for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(work);
-      work();
-      for (auto& thread : threads) thread.join();
-      if (failure) std::rethrow_exception(failure);
-    };
-    in_parallel(new_rows.size(), [&](std::size_t r) {
-      integrals_[new_rows[r]] = std::make_unique<StripLoadIntegrals>(exact_->integrals(omegas_[new_rows[r]]));
-    });
-    // The far part of a block's strip integrals is shared (StripLoadIntegrals::tail_beyond):
-    // one tail per row and octave of the block's largest wavenumber (below the row's
-    // dense_end() all in one), kept with the row's kappa-table, so that a node's value does not
-    // depend on which blocks happened to be built together.
-    const Real centre = 0.0;
-    const auto octave_of = [&](std::size_t index) {
-      const std::size_t j = index / blocks_per_row_;
-      const std::size_t last = std::min((index % blocks_per_row_ + 1) * block, slowness_.size());
-      const Real beta_max = std::max(slowness_[last - 1] * omegas_[j], integrals_[j]->table().dense_end());
-      return static_cast<int>(std::ceil(std::log2(beta_max)));
-    };
-    std::vector<std::pair<std::size_t, int>> needed;  // (row, octave) without a tail yet
-    for (std::size_t index : missing) {
-      const std::size_t j = index / blocks_per_row_;
-      const int o = octave_of(index);
-      if (!tails_[j].count(o)) needed.emplace_back(j, o);
-    }
-    std::sort(needed.begin(), needed.end());
-    needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
-    std::vector<StripLoadIntegrals::Tail> made(needed.size());
-    in_parallel(needed.size(), [&](std::size_t q) {
-      made[q] = integrals_[needed[q].first]->tail_beyond(std::ldexp(1.0, needed[q].second), &centre, 1);
-    });
-    for (std::size_t q = 0; q < needed.size(); ++q) tails_[needed[q].first][needed[q].second] = std::move(made[q]);
-    std::vector<std::vector<Complex>> built(missing.size());
-    count_work(WorkUnit::table_blocks, missing.size(), 0);
-    in_parallel(missing.size(), [&](std::size_t q) {
-      const std::size_t j = missing[q] / blocks_per_row_, first = (missing[q] % blocks_per_row_) * block;
-      const std::size_t last = std::min(first + block, slowness_.size());
-      std::vector<Real> beta(last - first);
-      for (std::size_t m = first; m < last; ++m) beta[m - first] = slowness_[m] * omegas_[j];
-      built[q].resize(last - first);
-      integrals_[j]->evaluate_with(tails_[j].at(octave_of(missing[q])), beta.data(), beta.size(), &centre, 1,
-                                   built[q].data());
-      count_work(WorkUnit::table_blocks, 0, 1);
-    });
-    for (std::size_t q = 0; q < missing.size(); ++q) {
-      blocks_[missing[q]] = std::move(built[q]);
-      ready_[missing[q]].store(true, std::memory_order_release);  // after the data: readers check it first
-    }
-    // A row complete: its kappa-table is no longer needed.
-    for (std::size_t index : missing) {
-      const std::size_t j = index / blocks_per_row_;
-      if (!integrals_[j]) continue;
-      bool complete = true;
-      for (std::size_t k = 0; k < blocks_per_row_ && complete; ++k) complete = !blocks_[j * blocks_per_row_ + k].empty();
-      if (complete) {
-        integrals_[j].reset();
-        tails_[j].clear();
+        claimed_[index] = 1;
+        mine.push_back(index);
+      }
+      wanted.resize(waiting);
+      if (!mine.empty()) {
+        lock.unlock();
+        build_claimed(mine);  // publishes them, or releases the claims and throws
+        lock.lock();
+      } else if (wanted.empty()) {
+        return;
+      } else {
+        wait_for_others(lock);
       }
     }
+  }
+
+  /// Sleeps until an item is installed or released (or 10 ms pass), then checks the
+  /// interrupt without the lock (the owner's poll may take a caller's own lock, e.g. Python's).
+  void wait_for_others(std::unique_lock<std::mutex>& lock) const {
+    changed_.wait_for(lock, std::chrono::milliseconds(10));
+    lock.unlock();
+    check_interrupt();
+    lock.lock();
+  }
+
+  /// Builds and publishes the blocks `mine` (sorted, claimed by this thread), with the
+  /// kappa-tables and tails they need; on an exception releases the claims and rethrows.
+  void build_claimed(const std::vector<std::size_t>& mine) const {
+    count_work(WorkUnit::table_blocks, mine.size(), 0);
+    try {
+      std::vector<std::size_t> rows;  // of the blocks (sorted, as `mine`)
+      for (std::size_t index : mine)
+        if (rows.empty() || rows.back() != index / blocks_per_row_) rows.push_back(index / blocks_per_row_);
+      // 1. The rows' kappa-tables, kept until the row is complete, so that the lines' many
+      // small requests on one row pay for it once.
+      obtain(
+          rows, [&](std::size_t j) { return integrals_[j] != nullptr; },
+          [&](std::size_t j) { return row_claimed_[j] ? false : (row_claimed_[j] = 1, true); },
+          [&](std::size_t j) { row_claimed_[j] = 0; },
+          [&](std::size_t j) {
+            auto made = std::make_unique<StripLoadIntegrals>(exact_->integrals(omegas_[j]));
+            std::lock_guard<std::mutex> guard(mutex_);
+            integrals_[j] = std::move(made);
+            row_claimed_[j] = 0;
+          });
+      // Present now, and kept while this thread holds claims on blocks of the row.
+      std::vector<const StripLoadIntegrals*> table(mine.size());
+      {
+        std::lock_guard<std::mutex> guard(mutex_);
+        for (std::size_t q = 0; q < mine.size(); ++q) table[q] = integrals_[mine[q] / blocks_per_row_].get();
+      }
+      // 2. The far part of a block's strip integrals is shared (StripLoadIntegrals::tail_beyond):
+      // one tail per row and octave of the block's largest wavenumber (below the row's
+      // dense_end() all in one), kept with the row's kappa-table, so that a node's value does not
+      // depend on which blocks happened to be built together, nor by which thread.
+      std::vector<std::pair<std::size_t, int>> octave(mine.size());  // (row, octave) of each block
+      for (std::size_t q = 0; q < mine.size(); ++q) {
+        const std::size_t j = mine[q] / blocks_per_row_;
+        const std::size_t last = std::min((mine[q] % blocks_per_row_ + 1) * block, slowness_.size());
+        const Real beta_max = std::max(slowness_[last - 1] * omegas_[j], table[q]->table().dense_end());
+        octave[q] = {j, static_cast<int>(std::ceil(std::log2(beta_max)))};
+      }
+      std::vector<std::pair<std::size_t, int>> tails = octave;
+      std::sort(tails.begin(), tails.end());
+      tails.erase(std::unique(tails.begin(), tails.end()), tails.end());
+      const Real centre = 0.0;
+      obtain(
+          tails,
+          [&](const std::pair<std::size_t, int>& t) {
+            const auto it = tails_[t.first].find(t.second);
+            return it != tails_[t.first].end() && it->second != nullptr;
+          },
+          [&](const std::pair<std::size_t, int>& t) { return tails_[t.first].emplace(t.second, nullptr).second; },
+          [&](const std::pair<std::size_t, int>& t) { tails_[t.first].erase(t.second); },
+          [&](const std::pair<std::size_t, int>& t) {
+            const StripLoadIntegrals* row = nullptr;
+            {
+              std::lock_guard<std::mutex> guard(mutex_);
+              row = integrals_[t.first].get();
+            }
+            auto made = std::make_unique<StripLoadIntegrals::Tail>(row->tail_beyond(std::ldexp(1.0, t.second), &centre, 1));
+            std::lock_guard<std::mutex> guard(mutex_);
+            tails_[t.first][t.second] = std::move(made);
+          });
+      std::vector<const StripLoadIntegrals::Tail*> tail(mine.size());
+      {
+        std::lock_guard<std::mutex> guard(mutex_);
+        for (std::size_t q = 0; q < mine.size(); ++q) tail[q] = tails_[octave[q].first].at(octave[q].second).get();
+      }
+      // 3. The blocks, published together once all are built.
+      std::vector<std::vector<Complex>> built(mine.size());
+      in_parallel(mine.size(), [&](std::size_t q) {
+        const std::size_t j = mine[q] / blocks_per_row_, first = (mine[q] % blocks_per_row_) * block;
+        const std::size_t last = std::min(first + block, slowness_.size());
+        std::vector<Real> beta(last - first);
+        for (std::size_t m = first; m < last; ++m) beta[m - first] = slowness_[m] * omegas_[j];
+        built[q].resize(last - first);
+        table[q]->evaluate_with(*tail[q], beta.data(), beta.size(), &centre, 1, built[q].data());
+        count_work(WorkUnit::table_blocks, 0, 1);
+      });
+      {
+        std::lock_guard<std::mutex> guard(mutex_);
+        for (std::size_t q = 0; q < mine.size(); ++q) {
+          blocks_[mine[q]] = std::move(built[q]);
+          ready_[mine[q]].store(true, std::memory_order_release);  // after the data: readers check it first
+          claimed_[mine[q]] = 0;
+        }
+        // A row complete: its kappa-table is no longer needed (no thread holds a claim on the
+        // row, so none is using it).
+        for (std::size_t j : rows) {
+          bool complete = true;
+          for (std::size_t k = 0; k < blocks_per_row_ && complete; ++k)
+            complete = ready_[j * blocks_per_row_ + k].load(std::memory_order_relaxed);
+          if (complete) {
+            integrals_[j].reset();
+            tails_[j].clear();
+          }
+        }
+      }
+      changed_.notify_all();
+    } catch (...) {
+      {
+        std::lock_guard<std::mutex> guard(mutex_);
+        for (std::size_t index : mine) claimed_[index] = 0;
+      }
+      changed_.notify_all();
+      throw;
+    }
+  }
+
+  /// Makes the items `keys` present: claims the absent ones (claim, under the lock: true if
+  /// this thread got the item), builds those (make: builds outside the lock and installs under
+  /// it, so that present() holds after), then waits for the ones claimed by others; an item
+  /// whose claimer stopped is claimed again. On an exception the claims of items not made are
+  /// released (release, under the lock) and it is rethrown.
+  template <class Key, class Present, class Claim, class Release, class Make>
+  void obtain(std::vector<Key> keys, const Present& present, const Claim& claim, const Release& release,
+              const Make& make) const {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      std::vector<Key> mine;
+      std::size_t waiting = 0;
+      for (const Key& key : keys) {
+        if (present(key)) continue;
+        if (claim(key))
+          mine.push_back(key);
+        else
+          keys[waiting++] = key;
+      }
+      keys.resize(waiting);
+      if (mine.empty()) {
+        if (keys.empty()) return;
+        wait_for_others(lock);
+        continue;
+      }
+      lock.unlock();
+      std::unique_ptr<std::atomic<bool>[]> made(new std::atomic<bool>[mine.size()]);
+      for (std::size_t q = 0; q < mine.size(); ++q) made[q].store(false, std::memory_order_relaxed);
+      try {
+        in_parallel(mine.size(), [&](std::size_t q) {
+          make(mine[q]);
+          made[q].store(true, std::memory_order_relaxed);
+        });
+      } catch (...) {
+        {
+          std::lock_guard<std::mutex> guard(mutex_);
+          for (std::size_t q = 0; q < mine.size(); ++q)
+            if (!made[q].load(std::memory_order_relaxed)) release(mine[q]);
+        }
+        changed_.notify_all();
+        throw;
+      }
+      changed_.notify_all();
+      lock.lock();
+    }
+  }
+
+  /// Runs task(0 .. count-1) on this thread and helpers, each taking the next item (items
+  /// differ in cost: the rows' kappa-tables grow with omega). Threads: the caller's budget
+  /// (thread_budget.hpp: every core unless the caller shared them out) less the threads
+  /// already building this table for other callers (the OpenMP threads of one call share its
+  /// budget), at least this one. Every item checks the interrupt first, so a stop ends the
+  /// work within one item per thread; the helpers inherit the caller's Interrupt, and the
+  /// first exception (Interrupted among them) is rethrown here once all have stopped.
+  template <class Task>
+  void in_parallel(std::size_t count, const Task& task) const {
+    if (count == 0) return;
+    Interrupt* const interrupt = current_interrupt();
+    const std::size_t budget = thread_budget(), busy = building_.load(std::memory_order_relaxed);
+    const std::size_t workers = std::min(count, budget > busy ? budget - busy : std::size_t{1});
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    const auto work = [&]() {
+      InterruptScope scope(interrupt);
+      const std::size_t now = building_.fetch_add(1, std::memory_order_relaxed) + 1;
+      for (std::size_t seen = build_threads_.load(std::memory_order_relaxed);
+           now > seen && !build_threads_.compare_exchange_weak(seen, now, std::memory_order_relaxed);) {
+      }
+      try {
+        for (std::size_t k; !failed.load(std::memory_order_relaxed) && (k = next.fetch_add(1)) < count;) {
+          check_interrupt();
+          task(k);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> guard(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        failed.store(true, std::memory_order_relaxed);
+      }
+      building_.fetch_sub(1, std::memory_order_relaxed);
+    };
+    std::vector<std::thread> threads;
+    for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(work);
+    work();
+    for (auto& thread : threads) thread.join();
+    if (failure) std::rethrow_exception(failure);
   }
 
   /// First node of the 4-point stencil around fractional index u on nodes 0..count-1.
@@ -469,11 +620,18 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   Real log_omega_ratio_ = 0.0, omega_min_, omega_max_;
   std::vector<Real> omegas_;
   std::size_t blocks_per_row_ = 0;
-  mutable std::vector<std::vector<Complex>> blocks_;                     // row j, block k at j * blocks_per_row_ + k
-  std::unique_ptr<std::atomic<bool>[]> ready_;                            // block built (read without the lock)
+  // The items of a build, each absent, claimed (being built by one thread) or present
+  // (ensure_blocks). Guarded by mutex_, except that ready_ is also read without it.
+  mutable std::vector<std::vector<Complex>> blocks_;  // row j, block k at j * blocks_per_row_ + k
+  std::unique_ptr<std::atomic<bool>[]> ready_;        // block published (set under the lock, after the data)
+  mutable std::vector<unsigned char> claimed_;        // block being built
   mutable std::vector<std::unique_ptr<StripLoadIntegrals>> integrals_;  // kappa-tables of incomplete rows
-  mutable std::vector<std::map<int, StripLoadIntegrals::Tail>> tails_;  // their shared tails, by octave
-  mutable std::timed_mutex mutex_;
+  mutable std::vector<unsigned char> row_claimed_;                      // kappa-table being built
+  // their shared tails by octave; a null tail is being built
+  mutable std::vector<std::map<int, std::unique_ptr<StripLoadIntegrals::Tail>>> tails_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;           // an item installed, or a claim released
+  mutable std::atomic<std::size_t> building_{0};      // threads in in_parallel now
   mutable std::atomic<std::size_t> build_threads_{0};
 };
 
