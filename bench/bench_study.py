@@ -13,8 +13,15 @@ figures are wall-clock times on a shared machine):
    each sample's case timed cold (table built) and again warm (table in memory); the
    difference is the table build. Then the same samples as a study on one and on two
    workers. From these, what 1000 samples would cost on this machine.
+4. The sweep's first case (the one that builds the table) on a cold table, in a fresh process
+   each, on one and on two threads: whole case and rail receptances (the moving loads, whose
+   threads build the table's blocks together), and, with ``--reference PYTHON`` (another
+   build's interpreter, e.g. the main checkout's), the same runs of that build interleaved
+   with these and whether the levels are identical.
 
-``python bench/bench_study.py [--quick]`` (``--quick``: coarser settings, 6 Monte Carlo samples).
+``python bench/bench_study.py [--quick] [--first-case-only] [--reference PYTHON] [--rounds N]``
+(``--quick``: coarser settings, 6 Monte Carlo samples; ``--first-case-only``: section 4 alone;
+``--rounds``: runs of each in section 4, interleaved, the fastest shown; default 2).
 """
 
 from __future__ import annotations
@@ -57,14 +64,96 @@ def _timed_study(document: dict, workers: int, cache: str) -> tuple:
         return time.perf_counter() - start, result
 
 
+# Section 4's child: the first case of the sweep (as compute_case does it, with the
+# prediction's timing), on a cold table (a fresh cache folder), its levels saved to argv[3].
+_FIRST_CASE = r'''
+import json, os, sys, time
+import numpy as np
+from railvib.study import parse_study
+from railvib.study.cases import LEVELS
+from railvib.scenario import parse_scenario
+from railvib.third_octave_bands import ThirdOctaveBands
+from railvib.vehicle.train_model import TrainModel
+from railvib.ground import table_cache
+inputs = parse_study(json.loads(sys.argv[1])).cases[0].inputs
+threads = int(sys.argv[2])
+start, cpu, nodes = time.perf_counter(), time.process_time(), table_cache.nodes_built()
+scenario = parse_scenario(inputs["scenario"], source="<study case>")
+model = TrainModel(scenario.build_train(), scenario.build_track_ground())
+speed = float(scenario.speeds[0])
+prediction, timing = model.predict(
+    speed=speed, distances=list(scenario.distances), roughness=scenario.build_roughness(),
+    bands=ThirdOctaveBands(*scenario.outputs.bands), reference_velocity=scenario.outputs.reference_velocity,
+    passby_time=scenario.passby_time(speed), threads=threads, return_timing=True, **inputs["settings"])
+seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+np.savez(sys.argv[3], **{name: np.asarray(getattr(prediction, name), dtype=float) for name in LEVELS})
+print(json.dumps({"seconds": seconds, "cpu_seconds": cpu, "rail_receptances": timing["rail_receptances"],
+                  "table_nodes": table_cache.nodes_built() - nodes}))
+'''
+
+
+def _first_case(python: str, document: dict, threads: int, root: str, tag: str) -> tuple:
+    """Section 4: one cold run of the first case in a fresh process of `python`."""
+    import json
+    cache = tempfile.mkdtemp(prefix="cache-", dir=root)
+    levels = os.path.join(root, f"levels-{tag}.npz")
+    done = subprocess.run([python, "-c", _FIRST_CASE, json.dumps(document), str(threads), levels],
+                          capture_output=True, text=True, check=True, env={**os.environ, "RAILVIB_CACHE_DIR": cache})
+    with np.load(levels) as data:
+        return json.loads(done.stdout.strip().splitlines()[-1]), {name: data[name] for name in data.files}
+
+
+def _first_case_section(document: dict, reference: str, rounds: int, root: str) -> None:
+    builds = [("this build", sys.executable)] + ([("reference", reference)] if reference else [])
+    print(f"\n4. the sweep's first case on a cold table, a fresh process each, {rounds} interleaved round(s), "
+          f"the fastest shown")
+    print(f"   at start: {_uptime()}")
+    best, levels = {}, {}
+    for r in range(rounds):
+        for threads in (1, 2):
+            for label, python in builds:
+                figures, levels[label, threads] = _first_case(python, document, threads, root, f"{r}-{threads}-{len(label)}")
+                key = (label, threads)
+                if key not in best or figures["seconds"] < best[key]["seconds"]:
+                    best[key] = figures
+    print(f"   {'build':>12s}{'threads':>8s}{'case [s]':>10s}{'CPU [s]':>9s}{'rail receptances [s]':>22s}"
+          f"{'k_G nodes':>11s}")
+    for label, _ in builds:
+        for threads in (1, 2):
+            f = best[label, threads]
+            print(f"   {label:>12s}{threads:8d}{f['seconds']:10.2f}{f['cpu_seconds']:9.2f}{f['rail_receptances']:22.3f}"
+                  f"{f['table_nodes']:11.0f}")
+        one, two = best[label, 1], best[label, 2]
+        print(f"   {label:>12s}  1 -> 2 threads: case {one['seconds'] / two['seconds']:.2f}x, "
+              f"rail receptances {one['rail_receptances'] / two['rail_receptances']:.2f}x")
+    if reference:
+        for threads in (1, 2):
+            ours, theirs = best["this build", threads], best["reference", threads]
+            same = all(np.array_equal(levels["this build", threads][n], levels["reference", threads][n])
+                       for n in levels["this build", threads])
+            print(f"   threads={threads}: this build / reference: case {ours['seconds'] / theirs['seconds']:.2f}, "
+                  f"rail receptances {ours['rail_receptances'] / theirs['rail_receptances']:.2f}; levels identical: {same}")
+    same = all(np.array_equal(levels["this build", 1][n], levels["this build", 2][n]) for n in levels["this build", 1])
+    print(f"   this build, levels on 1 and 2 threads identical: {same}")
+    print(f"   at the end: {_uptime()}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--first-case-only", action="store_true")
+    parser.add_argument("--reference", default="", help="another build's Python for section 4")
+    parser.add_argument("--rounds", type=int, default=2)
     args = parser.parse_args()
     settings = ({"quadrature_points": 16, "frequencies_per_band": 2, "force_points_per_decade": 20} if args.quick
                 else {})
     samples = 6 if args.quick else 10
     root = tempfile.mkdtemp(prefix="railvib-bench-study-")
+    if args.first_case_only:
+        print(f"railvib study bench, section 4 ({'quick' if args.quick else 'default'} settings {settings or 'of predict'})")
+        print(f"cores: {len(os.sched_getaffinity(0))}")
+        _first_case_section(_sweep(settings), args.reference, args.rounds, root)
+        return
     print(f"railvib study bench ({'quick' if args.quick else 'default'} settings {settings or 'of predict'})")
     print(f"cores: {len(os.sched_getaffinity(0))}; at start: {_uptime()}")
 
@@ -140,6 +229,8 @@ def main() -> None:
               f"(1000 x {per_sample:.1f} s{'' if workers == 1 else f' / 2 / {efficiency:.2f} (the scaling above)'})")
     print(f"   (extrapolated linearly: each sample is an independent new ground, so its time does not depend on "
           f"the study's size; at this machine's load, see uptime)")
+
+    _first_case_section(sweep, args.reference, args.rounds, root)
     print(f"\nat the end: {_uptime()}")
 
 

@@ -34,34 +34,33 @@ std::unique_ptr<ground::TabulatedGroundUnderTrack> new_table(std::shared_ptr<con
   return std::make_unique<ground::TabulatedGroundUnderTrack>(exact, slowness, 1.0125, 2.0 * pi * 1.0, 2.0 * pi * 100.0);
 }
 
-// The requests of caller c: `calls` batches of pairs, as a moving-load line's samples (each
-// pair at its own frequency), over rows and slownesses that overlap those of callers c - 1 and
-// c + 1, so that callers meet on the same blocks and rows.
+// The batches of pairs the callers ask for, each as a moving-load line's samples (every pair
+// at its own frequency): batch b spans rows over 0.35 Hz from 3 + 0.25 b Hz, so that
+// neighbouring batches share rows, and the same six slownesses, so that they share blocks.
 struct Request {
   std::vector<Real> beta, omega;
 };
-std::vector<Request> requests_of(int caller, int calls) {
-  std::vector<Request> out(calls);
-  for (int call = 0; call < calls; ++call)
+std::vector<Request> batches(int count) {
+  std::vector<Request> out(count);
+  for (int b = 0; b < count; ++b)
     for (int p = 0; p < 6; ++p) {
-      const Real f = 3.0 + 1.5 * caller + 0.4 * call + 0.07 * p;                        // Hz
-      const Real s = 1e-3 * std::pow(1.05, 4.3 + 9.0 * ((caller + call + p) % 7));   // s/m, node ratio 1.05
-      out[call].omega.push_back(2.0 * pi * f);
-      out[call].beta.push_back(s * out[call].omega.back());
+      const Real f = 3.0 + 0.25 * b + 0.07 * p;                 // Hz
+      const Real s = 1e-3 * std::pow(1.05, 4.3 + 11.0 * p);    // s/m, between nodes (ratio 1.05)
+      out[b].omega.push_back(2.0 * pi * f);
+      out[b].beta.push_back(s * out[b].omega.back());
     }
   return out;
 }
 
-// Evaluates every request of every caller, in order, on one thread.
+// Every batch, in order, on one thread.
 std::vector<std::vector<Complex>> one_thread(const ground::TabulatedGroundUnderTrack& table,
-                                             const std::vector<std::vector<Request>>& requests) {
+                                             const std::vector<Request>& requests) {
   ThreadBudgetScope budget(1);
   std::vector<std::vector<Complex>> out;
-  for (const auto& caller : requests)
-    for (const Request& r : caller) {
-      out.emplace_back(r.beta.size());
-      table.stiffness(r.beta.data(), r.omega.data(), r.beta.size(), out.back().data());
-    }
+  for (const Request& r : requests) {
+    out.emplace_back(r.beta.size());
+    table.stiffness(r.beta.data(), r.omega.data(), r.beta.size(), out.back().data());
+  }
   return out;
 }
 
@@ -69,16 +68,17 @@ std::vector<std::vector<Complex>> one_thread(const ground::TabulatedGroundUnderT
 
 TEST(table_built_by_concurrent_callers_equals_a_one_thread_build) {
   const auto exact = table2_ground();
-  constexpr int callers = 6, calls = 5;
-  std::vector<std::vector<Request>> requests;
-  for (int c = 0; c < callers; ++c) requests.push_back(requests_of(c, calls));
+  constexpr int callers = 6, count = 8;
+  const std::vector<Request> requests = batches(count);
   const auto reference_table = new_table(exact);
   const auto reference = one_thread(*reference_table, requests);
 
+  // Caller c asks for every batch, from batch c on (c, c + 1, ..., wrapping round): at any
+  // moment the callers are on neighbouring batches, which share rows and blocks.
   const auto table = new_table(exact);
   Interrupt counter;  // never stopped: counts the blocks every caller builds
   std::atomic<int> arrived{0};
-  std::vector<std::vector<std::vector<Complex>>> got(callers);
+  std::vector<std::vector<std::vector<Complex>>> got(callers, std::vector<std::vector<Complex>>(count));
   std::vector<std::exception_ptr> failure(callers);
   std::vector<std::thread> threads;
   for (int c = 0; c < callers; ++c)
@@ -88,27 +88,24 @@ TEST(table_built_by_concurrent_callers_equals_a_one_thread_build) {
       ++arrived;
       while (arrived.load() < callers) std::this_thread::yield();  // all start together
       try {
-        for (const Request& r : requests[c]) {
-          got[c].emplace_back(r.beta.size());
-          table->stiffness(r.beta.data(), r.omega.data(), r.beta.size(), got[c].back().data());
+        for (int i = 0; i < count; ++i) {
+          const int b = (c + i) % count;
+          got[c][b].resize(requests[b].beta.size());
+          table->stiffness(requests[b].beta.data(), requests[b].omega.data(), requests[b].beta.size(), got[c][b].data());
         }
       } catch (...) {
         failure[c] = std::current_exception();
       }
     });
   for (auto& t : threads) t.join();
-  std::size_t k = 0;
   for (int c = 0; c < callers; ++c) {
     CHECK(!failure[c]);
-    CHECK(got[c].size() == static_cast<std::size_t>(calls));
-    for (std::size_t call = 0; call < got[c].size(); ++call, ++k)
-      for (std::size_t i = 0; i < got[c][call].size(); ++i) CHECK(got[c][call][i] == reference[k][i]);  // bit for bit
+    CHECK(got[c] == reference);  // bit for bit
   }
   // the same blocks as the one-thread build, each built once
   const std::size_t blocks = reference_table->built_blocks().first.size();
-  CHECK(blocks > 20);  // the requests span many blocks: a test of overlap, not of one block
-  CHECK(table->built_blocks().first == reference_table->built_blocks().first);
-  CHECK(table->built_blocks().second == reference_table->built_blocks().second);
+  CHECK(blocks > 20);  // the batches span many blocks
+  CHECK(table->built_blocks() == reference_table->built_blocks());
   CHECK(counter.done(WorkUnit::table_blocks) == blocks);
   CHECK(counter.planned(WorkUnit::table_blocks) == blocks);
   CHECK(table->nodes_built() == reference_table->nodes_built());
@@ -117,65 +114,71 @@ TEST(table_built_by_concurrent_callers_equals_a_one_thread_build) {
 
 TEST(table_caller_stopped_mid_build_leaves_the_others_and_its_blocks_for_later) {
   const auto exact = table2_ground();
-  constexpr int callers = 4, calls = 4;
-  std::vector<std::vector<Request>> requests;
-  for (int c = 0; c < callers; ++c) requests.push_back(requests_of(c, calls));
+  constexpr int callers = 4, count = 8;
+  const std::vector<Request> requests = batches(count);
   const auto reference_table = new_table(exact);
   const auto reference = one_thread(*reference_table, requests);
 
+  // Caller 0 asks for every batch in one call: it claims every block and row, and its first
+  // check of the interrupt comes after that, among the rows' kappa-tables. The others start
+  // then and ask for the batches one by one, as above: all they need is claimed, they wait.
+  // Caller 0 is stopped at its 30th check (40-odd rows to build, each checking first: in the
+  // middle of its build) and must hand its claims back.
   const auto table = new_table(exact);
-  // Caller 0 asks for everything the others ask for, in one call, and is stopped after 20 ms
-  // (its build, on one thread, takes far longer); the others, at once, ask for theirs.
   Request everything;
-  for (const auto& caller : requests)
-    for (const Request& r : caller) {
-      everything.beta.insert(everything.beta.end(), r.beta.begin(), r.beta.end());
-      everything.omega.insert(everything.omega.end(), r.omega.begin(), r.omega.end());
-    }
-  std::atomic<int> arrived{0};
-  std::atomic<bool> stopped{false};
-  std::vector<std::vector<std::vector<Complex>>> got(callers);
+  for (const Request& r : requests) {
+    everything.beta.insert(everything.beta.end(), r.beta.begin(), r.beta.end());
+    everything.omega.insert(everything.omega.end(), r.omega.begin(), r.omega.end());
+  }
+  std::atomic<bool> claimed{false}, stopped{false};
+  std::atomic<std::size_t> published_at_stop{1};
+  std::vector<std::vector<std::vector<Complex>>> got(callers, std::vector<std::vector<Complex>>(count));
   std::vector<std::exception_ptr> failure(callers);
   std::vector<std::thread> threads;
   for (int c = 0; c < callers; ++c)
     threads.emplace_back([&, c] {
-      const auto start = std::chrono::steady_clock::now();
-      Interrupt interrupt([&] { return c == 0 && std::chrono::steady_clock::now() - start > std::chrono::milliseconds(20); },
-                          std::chrono::milliseconds(1));
+      int checks = 0;
+      Interrupt interrupt(
+          [&] {
+            if (c != 0) return false;
+            claimed = true;
+            if (++checks < 30) return false;
+            published_at_stop = table->nodes_built();
+            return true;
+          },
+          std::chrono::nanoseconds(0));
       InterruptScope scope(&interrupt);
       ThreadBudgetScope budget(1);
-      ++arrived;
-      while (arrived.load() < callers) std::this_thread::yield();
+      if (c != 0)
+        while (!claimed.load()) std::this_thread::yield();
       try {
         if (c == 0) {
           std::vector<Complex> out(everything.beta.size());
           table->stiffness(everything.beta.data(), everything.omega.data(), out.size(), out.data());
           return;
         }
-        for (const Request& r : requests[c]) {
-          got[c].emplace_back(r.beta.size());
-          table->stiffness(r.beta.data(), r.omega.data(), r.beta.size(), got[c].back().data());
+        for (int i = 0; i < count; ++i) {
+          const int b = (c + i) % count;
+          got[c][b].resize(requests[b].beta.size());
+          table->stiffness(requests[b].beta.data(), requests[b].omega.data(), requests[b].beta.size(), got[c][b].data());
         }
       } catch (const Interrupted&) {
-        if (c == 0) stopped = true;
-        else failure[c] = std::current_exception();
+        if (c == 0)
+          stopped = true;
+        else
+          failure[c] = std::current_exception();
       } catch (...) {
         failure[c] = std::current_exception();
       }
     });
   for (auto& t : threads) t.join();
-  CHECK(stopped.load());  // the first caller was stopped ...
-  std::size_t k = calls;  // (reference: caller 0's requests first)
+  CHECK(stopped.load());  // the first caller was stopped, before any block was published ...
+  CHECK(published_at_stop.load() == 0);
   for (int c = 1; c < callers; ++c) {
     CHECK(!failure[c]);  // ... the others finished, with the one-thread values
-    CHECK(got[c].size() == static_cast<std::size_t>(calls));
-    for (std::size_t call = 0; call < got[c].size(); ++call, ++k)
-      for (std::size_t i = 0; i < got[c][call].size(); ++i) CHECK(got[c][call][i] == reference[k][i]);
+    CHECK(got[c] == reference);
   }
-  // Only complete blocks were published, and what the stopped caller had claimed is free:
-  // asked again, the whole set is built, bit for bit as on one thread.
-  const auto again = one_thread(*table, requests);
-  CHECK(again == reference);
-  CHECK(table->built_blocks().first == reference_table->built_blocks().first);
-  CHECK(table->built_blocks().second == reference_table->built_blocks().second);
+  // Only complete blocks were published, and what the stopped caller had claimed was freed:
+  // the others' batches cover every block, built bit for bit as on one thread.
+  CHECK(table->built_blocks() == reference_table->built_blocks());
 }

@@ -38,9 +38,12 @@
 /// nodes, where the (beta, omega) grid with the same ratios built 336k.
 ///
 /// Lazy blocks. The nodes are built in blocks of `block` consecutive slownesses of one row
-/// when an interpolation stencil first reads them, on every core, and kept. A row's
-/// kappa-table (one per omega_j, ~1-2 ms, as much as ~4 blocks) is kept until all its blocks
-/// exist, so that the lines' many small requests on one row pay for it once.
+/// when an interpolation stencil first reads them, and kept. A row's kappa-table (one per
+/// omega_j, ~1-2 ms, as much as ~4 blocks) is kept until all its blocks exist, so that the
+/// lines' many small requests on one row pay for it once. Callers on several threads (a
+/// moving-load call's OpenMP threads) build the blocks they need at the same time, each block,
+/// kappa-table and tail once (ensure_blocks), and a lone caller spreads a large build over
+/// its thread budget.
 ///
 /// What is not interpolated goes to the exact ground: s > s_M, |omega| < omega_min or >
 /// omega_max, and every batch of two pairs or more that all share one omega (a stationary
@@ -60,6 +63,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -324,21 +328,23 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   /// not build under one lock: every item of a build -- a block, a row's kappa-table, a
   /// (row, octave) tail -- is absent, claimed by one thread (being built) or present. A
   /// caller claims the absent blocks it needs, then the absent kappa-tables and tails they
-  /// need, builds what it claimed (outside the lock, on its share of the threads) and waits
-  /// for what others claimed; threads that need different items build them at the same
-  /// time, and none is built twice. The lock (mutex_) guards only this bookkeeping and the
-  /// installing of finished items; the work never runs under it.
+  /// need, builds what it claimed (outside the lock, on its share of the threads: a Job) and
+  /// then, for what others claimed, takes items of their Jobs while any are left, else waits;
+  /// threads that need different items build them at the same time, and none is built twice.
+  /// The lock (mutex_) guards only this bookkeeping and the installing of finished items; the
+  /// work never runs under it.
   ///
   /// No deadlock: a thread waits only for items claimed by others, and only after building
   /// every item of the same stage that it claimed itself; building a kappa-table waits for
   /// nothing, a tail only for its row's kappa-table (present before the tail is claimed),
-  /// a block only for its row's kappa-table and tail. A waiting thread wakes when an item is
-  /// installed or released, and at least every 10 ms to check the interrupt (it may be the
-  /// caller's only thread that polls).
+  /// a block only for its row's kappa-table and tail; helping runs such items only. A waiting
+  /// thread wakes when an item is installed or released or a Job starts, and at least every
+  /// 10 ms to check the interrupt (it may be the caller's only thread that polls).
   ///
   /// Interrupts. Every item checks the interrupt before it starts (and each strip integral
   /// inside it). A stop releases the thread's unfinished claims (waiting threads then claim
-  /// those items themselves, or stop too); its blocks are published only once all of them
+  /// those items themselves, or stop too; an item it was helping with goes back to the Job's
+  /// owner); its blocks are published only once all of them
   /// are built, so an interrupted build leaves the table's blocks as they were (kappa-tables
   /// and tails finished before the stop are kept, as they would be anyway).
   void ensure_blocks(const std::vector<Stencil>& stencils) const {
@@ -380,9 +386,19 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     }
   }
 
-  /// Sleeps until an item is installed or released (or 10 ms pass), then checks the
-  /// interrupt without the lock (the owner's poll may take a caller's own lock, e.g. Python's).
+  /// Waits for items claimed by others: helps build them if their builder has items left
+  /// (a Job), else sleeps until an item is installed or released (or 10 ms pass); then
+  /// checks the interrupt without the lock (the owner's poll may take a caller's own lock,
+  /// e.g. Python's). Returns with the lock held, for the caller to look again.
   void wait_for_others(std::unique_lock<std::mutex>& lock) const {
+    for (const std::shared_ptr<Job>& job : jobs_)
+      if (job->left()) {
+        const std::shared_ptr<Job> helped = job;  // kept alive while this thread takes from it
+        lock.unlock();
+        run_items(*helped, false);
+        lock.lock();
+        return;
+      }
     changed_.wait_for(lock, std::chrono::milliseconds(10));
     lock.unlock();
     check_interrupt();
@@ -392,6 +408,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   /// Builds and publishes the blocks `mine` (sorted, claimed by this thread), with the
   /// kappa-tables and tails they need; on an exception releases the claims and rethrows.
   void build_claimed(const std::vector<std::size_t>& mine) const {
+    Interrupt* const interrupt = current_interrupt();  // the blocks count there, whoever builds them
     count_work(WorkUnit::table_blocks, mine.size(), 0);
     try {
       std::vector<std::size_t> rows;  // of the blocks (sorted, as `mine`)
@@ -462,7 +479,7 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
         for (std::size_t m = first; m < last; ++m) beta[m - first] = slowness_[m] * omegas_[j];
         built[q].resize(last - first);
         table[q]->evaluate_with(*tail[q], beta.data(), beta.size(), &centre, 1, built[q].data());
-        count_work(WorkUnit::table_blocks, 0, 1);
+        if (interrupt) interrupt->count(WorkUnit::table_blocks, 0, 1);
       });
       {
         std::lock_guard<std::mutex> guard(mutex_);
@@ -541,46 +558,121 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     }
   }
 
-  /// Runs task(0 .. count-1) on this thread and helpers, each taking the next item (items
-  /// differ in cost: the rows' kappa-tables grow with omega). Threads: the caller's budget
-  /// (thread_budget.hpp: every core unless the caller shared them out) less the threads
-  /// already building this table for other callers (the OpenMP threads of one call share its
-  /// budget), at least this one. Every item checks the interrupt first, so a stop ends the
-  /// work within one item per thread; the helpers inherit the caller's Interrupt, and the
-  /// first exception (Interrupted among them) is rethrown here once all have stopped.
+  /// Items of one thread's build (kappa-tables, tails or blocks), taken one at a time by its
+  /// own threads and by threads of other callers that wait for them (wait_for_others).
+  struct Job {
+    Job(std::size_t n, std::function<void(std::size_t)> t) : count(n), task(std::move(t)) {}
+    bool left() const { return !failed.load(std::memory_order_relaxed) && next.load(std::memory_order_relaxed) < count; }
+    const std::size_t count;
+    const std::function<void(std::size_t)> task;  // reads the owner's frame: only while it waits in in_parallel
+    std::mutex mutex;                              // guards the rest; next and failed are also peeked at without it
+    std::condition_variable settled;               // an item finished or handed back
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::size_t running = 0;                       // items taken and not finished
+    std::vector<std::size_t> handed_back;          // taken by another caller's thread that was stopped
+    std::exception_ptr failure;                    // the owner's first
+  };
+
+  /// Takes and runs items of `job` until none is left or it failed. Every item checks the
+  /// interrupt of the running thread first. owner: a thread of the job's own caller, whose
+  /// exception fails the job; another caller's thread (helping while it waits) hands the item
+  /// back on an exception (its own caller stopped) and rethrows it to its caller.
+  void run_items(Job& job, bool owner) const {
+    const std::size_t now = building_.fetch_add(1, std::memory_order_relaxed) + 1;
+    for (std::size_t seen = build_threads_.load(std::memory_order_relaxed);
+         now > seen && !build_threads_.compare_exchange_weak(seen, now, std::memory_order_relaxed);) {
+    }
+    struct Leave {
+      std::atomic<std::size_t>& building;
+      ~Leave() { building.fetch_sub(1, std::memory_order_relaxed); }
+    } leave{building_};
+    for (;;) {
+      std::size_t k;
+      {
+        std::lock_guard<std::mutex> guard(job.mutex);
+        if (job.failed.load(std::memory_order_relaxed) || job.next.load(std::memory_order_relaxed) >= job.count) return;
+        k = job.next.fetch_add(1, std::memory_order_relaxed);
+        ++job.running;
+      }
+      try {
+        check_interrupt();
+        job.task(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> guard(job.mutex);
+        --job.running;
+        if (owner) {
+          if (!job.failure) job.failure = std::current_exception();
+          job.failed.store(true, std::memory_order_relaxed);
+          job.settled.notify_all();
+          return;
+        }
+        job.handed_back.push_back(k);
+        job.settled.notify_all();
+        throw;
+      }
+      std::lock_guard<std::mutex> guard(job.mutex);
+      --job.running;
+      job.settled.notify_all();
+    }
+  }
+
+  /// Runs task(0 .. count-1) as a Job: on this thread, on helpers of its own and on waiting
+  /// threads of other callers, each taking the next item (items differ in cost: the rows'
+  /// kappa-tables grow with omega). Its own threads: the caller's budget (thread_budget.hpp:
+  /// every core unless the caller shared them out) less the threads already building this
+  /// table (the OpenMP threads of one call share its budget), at least this one. The helpers
+  /// inherit the caller's Interrupt; a stop ends the work within one item per thread, and the
+  /// first exception of the caller's threads (Interrupted among them) is rethrown here once
+  /// every item taken has finished (the items read this frame).
   template <class Task>
   void in_parallel(std::size_t count, const Task& task) const {
     if (count == 0) return;
     Interrupt* const interrupt = current_interrupt();
     const std::size_t budget = thread_budget(), busy = building_.load(std::memory_order_relaxed);
     const std::size_t workers = std::min(count, budget > busy ? budget - busy : std::size_t{1});
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> failed{false};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    const auto work = [&]() {
-      InterruptScope scope(interrupt);
-      const std::size_t now = building_.fetch_add(1, std::memory_order_relaxed) + 1;
-      for (std::size_t seen = build_threads_.load(std::memory_order_relaxed);
-           now > seen && !build_threads_.compare_exchange_weak(seen, now, std::memory_order_relaxed);) {
-      }
-      try {
-        for (std::size_t k; !failed.load(std::memory_order_relaxed) && (k = next.fetch_add(1)) < count;) {
-          check_interrupt();
-          task(k);
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> guard(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        failed.store(true, std::memory_order_relaxed);
-      }
-      building_.fetch_sub(1, std::memory_order_relaxed);
-    };
+    const auto job = std::make_shared<Job>(count, std::function<void(std::size_t)>(std::cref(task)));
+    {
+      std::lock_guard<std::mutex> guard(mutex_);
+      jobs_.push_back(job);
+    }
+    changed_.notify_all();  // threads waiting for this caller's items may help
     std::vector<std::thread> threads;
-    for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(work);
-    work();
+    for (std::size_t t = 1; t < workers; ++t)
+      threads.emplace_back([&] {
+        InterruptScope scope(interrupt);
+        run_items(*job, true);
+      });
+    run_items(*job, true);
     for (auto& thread : threads) thread.join();
-    if (failure) std::rethrow_exception(failure);
+    {
+      std::unique_lock<std::mutex> guard(job->mutex);
+      for (;;) {
+        if (!job->handed_back.empty() && !job->failed.load(std::memory_order_relaxed)) {
+          const std::size_t k = job->handed_back.back();  // a helper's caller stopped: done here
+          job->handed_back.pop_back();
+          guard.unlock();
+          try {
+            check_interrupt();
+            task(k);
+          } catch (...) {
+            guard.lock();
+            if (!job->failure) job->failure = std::current_exception();
+            job->failed.store(true, std::memory_order_relaxed);
+            continue;
+          }
+          guard.lock();
+          continue;
+        }
+        if (job->running == 0) break;
+        job->settled.wait(guard);
+      }
+    }
+    {
+      std::lock_guard<std::mutex> guard(mutex_);
+      jobs_.erase(std::find(jobs_.begin(), jobs_.end(), job));
+    }
+    if (job->failure) std::rethrow_exception(job->failure);
   }
 
   /// First node of the 4-point stencil around fractional index u on nodes 0..count-1.
@@ -631,7 +723,8 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
   mutable std::vector<std::map<int, std::unique_ptr<StripLoadIntegrals::Tail>>> tails_;
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;           // an item installed, or a claim released
-  mutable std::atomic<std::size_t> building_{0};      // threads in in_parallel now
+  mutable std::vector<std::shared_ptr<Job>> jobs_;   // builds under way, that waiting threads may help
+  mutable std::atomic<std::size_t> building_{0};      // threads running items now
   mutable std::atomic<std::size_t> build_threads_{0};
 };
 
