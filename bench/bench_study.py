@@ -103,19 +103,35 @@ def _first_case(python: str, document: dict, threads: int, root: str, tag: str) 
         return json.loads(done.stdout.strip().splitlines()[-1]), {name: data[name] for name in data.files}
 
 
+def _cores_free(seconds: float = 0.5) -> float:
+    """How many cores two spinning processes get now (2 on an idle 2-core machine)."""
+    import resource
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    spin = f"import time\nend = time.perf_counter() + {seconds}\nwhile time.perf_counter() < end: pass"
+    start = time.perf_counter()
+    for p in [subprocess.Popen([sys.executable, "-c", spin]) for _ in range(2)]:
+        p.wait()
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime) / wall
+
+
 def _first_case_section(document: dict, reference: str, rounds: int, root: str) -> None:
     builds = [("this build", sys.executable)] + ([("reference", reference)] if reference else [])
     print(f"\n4. the sweep's first case on a cold table, a fresh process each, {rounds} interleaved round(s), "
           f"the fastest shown")
     print(f"   at start: {_uptime()}")
-    best, levels = {}, {}
+    best, levels, free = {}, {}, []
     for r in range(rounds):
+        free.append(_cores_free())
         for threads in (1, 2):
             for label, python in builds:
                 figures, levels[label, threads] = _first_case(python, document, threads, root, f"{r}-{threads}-{len(label)}")
                 key = (label, threads)
                 if key not in best or figures["seconds"] < best[key]["seconds"]:
                     best[key] = figures
+    print(f"   cores two spinning processes got before each round (2 on an idle machine): "
+          f"{', '.join(f'{x:.2f}' for x in free)}")
     print(f"   {'build':>12s}{'threads':>8s}{'case [s]':>10s}{'CPU [s]':>9s}{'rail receptances [s]':>22s}"
           f"{'k_G nodes':>11s}")
     for label, _ in builds:
