@@ -19,9 +19,11 @@ figures are wall-clock times on a shared machine):
    build's interpreter, e.g. the main checkout's), the same runs of that build interleaved
    with these and whether the levels are identical.
 
-``python bench/bench_study.py [--quick] [--first-case-only] [--reference PYTHON] [--rounds N]``
-(``--quick``: coarser settings, 6 Monte Carlo samples; ``--first-case-only``: section 4 alone;
-``--rounds``: runs of each in section 4, interleaved, the fastest shown; default 2).
+``python bench/bench_study.py [--quick] [--first-case-only] [--reference PYTHON] [--rounds N]
+[--idle-wait SECONDS]`` (``--quick``: coarser settings, 6 Monte Carlo samples;
+``--first-case-only``: section 4 alone; ``--rounds``: runs of each in section 4, interleaved,
+the fastest shown, default 2; ``--idle-wait``: before each round of section 4, wait up to that
+long for two spinning processes to get 1.8 cores, the probe printed either way).
 """
 
 from __future__ import annotations
@@ -116,21 +118,32 @@ def _cores_free(seconds: float = 0.5) -> float:
     return (after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime) / wall
 
 
-def _first_case_section(document: dict, reference: str, rounds: int, root: str) -> None:
+def _wait_for_idle(limit: float) -> float:
+    """Probes the free cores until two spinning processes get 1.8 of them or `limit` seconds
+    have passed; returns the last probe."""
+    end = time.perf_counter() + limit
+    while True:
+        free = _cores_free()
+        if free >= 1.8 or time.perf_counter() >= end:
+            return free
+        time.sleep(2.0)
+
+
+def _first_case_section(document: dict, reference: str, rounds: int, root: str, idle_wait: float = 0.0) -> None:
     builds = [("this build", sys.executable)] + ([("reference", reference)] if reference else [])
     print(f"\n4. the sweep's first case on a cold table, a fresh process each, {rounds} interleaved round(s), "
           f"the fastest shown")
     print(f"   at start: {_uptime()}")
     best, levels, free = {}, {}, []
     for r in range(rounds):
-        free.append(_cores_free())
+        free.append(_wait_for_idle(idle_wait))
         for threads in (1, 2):
             for label, python in builds:
                 figures, levels[label, threads] = _first_case(python, document, threads, root, f"{r}-{threads}-{len(label)}")
                 key = (label, threads)
                 if key not in best or figures["seconds"] < best[key]["seconds"]:
                     best[key] = figures
-    print(f"   cores two spinning processes got before each round (2 on an idle machine): "
+    print(f"   cores two spinning processes got before each round (2 on an idle 2-core machine): "
           f"{', '.join(f'{x:.2f}' for x in free)}")
     print(f"   {'build':>12s}{'threads':>8s}{'case [s]':>10s}{'CPU [s]':>9s}{'rail receptances [s]':>22s}"
           f"{'k_G nodes':>11s}")
@@ -160,6 +173,8 @@ def main() -> None:
     parser.add_argument("--first-case-only", action="store_true")
     parser.add_argument("--reference", default="", help="another build's Python for section 4")
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--idle-wait", type=float, default=0.0,
+                        help="section 4: wait up to this many seconds before each round for 1.8 free cores")
     args = parser.parse_args()
     settings = ({"quadrature_points": 16, "frequencies_per_band": 2, "force_points_per_decade": 20} if args.quick
                 else {})
@@ -168,7 +183,7 @@ def main() -> None:
     if args.first_case_only:
         print(f"railvib study bench, section 4 ({'quick' if args.quick else 'default'} settings {settings or 'of predict'})")
         print(f"cores: {len(os.sched_getaffinity(0))}")
-        _first_case_section(_sweep(settings), args.reference, args.rounds, root)
+        _first_case_section(_sweep(settings), args.reference, args.rounds, root, args.idle_wait)
         return
     print(f"railvib study bench ({'quick' if args.quick else 'default'} settings {settings or 'of predict'})")
     print(f"cores: {len(os.sched_getaffinity(0))}; at start: {_uptime()}")
@@ -246,7 +261,7 @@ def main() -> None:
     print(f"   (extrapolated linearly: each sample is an independent new ground, so its time does not depend on "
           f"the study's size; at this machine's load, see uptime)")
 
-    _first_case_section(sweep, args.reference, args.rounds, root)
+    _first_case_section(sweep, args.reference, args.rounds, root, args.idle_wait)
     print(f"\nat the end: {_uptime()}")
 
 
