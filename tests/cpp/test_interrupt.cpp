@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "check.hpp"
+#include "table2_ground.hpp"
 #include "railvib/ground/layered_ground.hpp"
 #include "railvib/ground/layered_ground_under_track.hpp"
 #include "railvib/ground/tabulated_ground_under_track.hpp"
@@ -17,16 +18,6 @@
 #include "railvib/moving_load/moving_load_fft.hpp"
 
 using namespace railvib;
-
-namespace {
-
-std::shared_ptr<const ground::LayeredGroundUnderTrack> table2_ground() {
-  using namespace railvib::ground;
-  LayeredGround g({Layer{Material{30e6, 0.47, 1550.0, 0.1}, 2.0}}, Material{360e6, 0.49, 2000.0, 0.1});
-  return std::make_shared<LayeredGroundUnderTrack>(g, 1.35, 1e-5);
-}
-
-}  // namespace
 
 TEST(interrupt_without_scope_is_a_no_op) {
   check_interrupt();  // nothing installed: returns

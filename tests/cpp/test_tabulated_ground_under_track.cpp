@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "check.hpp"
+#include "table2_ground.hpp"
 #include "railvib/ground/layered_ground.hpp"
 #include "railvib/ground/layered_ground_under_track.hpp"
 #include "railvib/ground/tabulated_ground_under_track.hpp"
@@ -21,12 +22,6 @@
 using namespace railvib;
 
 namespace {
-
-std::shared_ptr<const ground::LayeredGroundUnderTrack> table2_ground() {
-  using namespace railvib::ground;
-  LayeredGround g({Layer{Material{30e6, 0.47, 1550.0, 0.1}, 2.0}}, Material{360e6, 0.49, 2000.0, 0.1});
-  return std::make_shared<LayeredGroundUnderTrack>(g, 1.35, 1e-5);
-}
 
 std::unique_ptr<ground::TabulatedGroundUnderTrack> new_table(std::shared_ptr<const ground::LayeredGroundUnderTrack> exact) {
   std::vector<Real> slowness;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "check.hpp"
+#include "table2_ground.hpp"
 #include "railvib/ground/layered_ground.hpp"
 #include "railvib/ground/layered_ground_under_track.hpp"
 #include "railvib/ground/tabulated_ground_under_track.hpp"
@@ -20,8 +21,7 @@ namespace {
 // so that a build has work for every thread it may use.
 std::vector<Complex> build_under(std::size_t budget, std::size_t& threads_used) {
   using namespace railvib::ground;
-  LayeredGround g({Layer{Material{30e6, 0.47, 1550.0, 0.1}, 2.0}}, Material{360e6, 0.49, 2000.0, 0.1});
-  auto exact = std::make_shared<LayeredGroundUnderTrack>(g, 1.35, 1e-5);
+  auto exact = table2_ground();
   std::vector<Real> slowness;
   for (int m = 0; m < 80; ++m) slowness.push_back(1e-3 * std::pow(1.05, m));
   TabulatedGroundUnderTrack table(exact, slowness, 1.0125, 2.0 * pi * 1.0, 2.0 * pi * 100.0);
