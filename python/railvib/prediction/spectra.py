@@ -593,7 +593,8 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         # where an undamped track-ground wave meets the moving-load lines the forces jump in
         # Omega (the rail receptances do, :func:`_crossing_excitations`): cell edges at the
         # beta* of each jump, found only now that every frequency has been seen
-        jumps = [frequency for frequency, _ in _crossing_excitations(observations, c)]
+        crossings = _crossing_excitations(observations, c)
+        jumps = [frequency for frequency, _ in crossings]
         if jumps:
             shown.update(shown.done, (shown.total or 0) + len(observations))
             observations = _in_threads(lambda i: with_jumps(observations[i], jumps), len(observations),
@@ -608,8 +609,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     # track-ground wave meets the moving-load lines (w_R jumps there)
     t0 = time.perf_counter()
     if all_omega.size:
-        table_frequency, table_breaks = _bracketed_rows(_rail_receptance_frequencies(all_omega, settings),
-                                                        _crossing_excitations(observations, c))
+        table_frequency, table_breaks = _bracketed_rows(_rail_receptance_frequencies(all_omega, settings), crossings)
         with progress.task("rail receptances", total=int(table_frequency.size), unit="frequencies") as shown, \
                 _engine_progress(shown):
             table = model.rail_receptance_table(table_frequency, c, threads=settings.threads)
@@ -685,14 +685,19 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         fine = np.union1d(fine, np.arange(coarse[0], coarse[-1], step))
     phases = np.exp(1j * TWO_PI * fine[:, None] * positions[None, :] / c)   # the exact array factor
     phase_qs = np.abs(phases @ loads) ** 2
-    coherent, rest = _coherent_part(D)
     # the quadratic form phi^T R conj(phi) = Re sum_d r_d exp(i 2 pi f d / c), r_d the sum of
     # R_lm over the pairs at axle distance d = a_l - a_m: one term per distinct distance (13
     # for a Mk 3, about 250 for 10 coaches, where the pairs are 16 and 1600)
     distance, pair = np.unique((positions[:, None] - positions[None, :]).ravel(), return_inverse=True)
     order = np.argsort(pair.ravel(), kind="stable")
     starts = np.flatnonzero(np.r_[True, np.diff(pair.ravel()[order]) != 0])
-    rest = np.add.reduceat(rest.reshape(rest.shape[:2] + (-1,))[..., order], starts, axis=-1)   # (n_c, n_y, n_d)
+
+    def factors(D):
+        """The coherent q (n_c, n_y, M) and the rest's sums r_d (n_c, n_y, n_d) of D."""
+        coherent, rest = _coherent_part(D)
+        return coherent, np.add.reduceat(rest.reshape(rest.shape[:2] + (-1,))[..., order], starts, axis=-1)
+
+    coherent, rest = factors(D)
     lags = np.exp(1j * TWO_PI * fine[:, None] * distance[None, :] / c)                        # (n_fine, n_d)
     x, xf, x_qs = np.log(coarse), np.log(fine), np.log(qs_frequency)
     dynamic, quasi = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)
@@ -706,8 +711,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     else:
         sparse = dynamic + quasi
     # the dynamic part from the table through every other row (predict: level_error)
-    coherent, rest = _coherent_part(D_coarser)
-    rest = np.add.reduceat(rest.reshape(rest.shape[:2] + (-1,))[..., order], starts, axis=-1)
+    coherent, rest = factors(D_coarser)
     coarser_table = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)[0] + quasi
     timing["array_factor"] = time.perf_counter() - t0
     return _SpectraResult(fine, dynamic, quasi, timing, sparse, _crossings(observations), coarser_table)
