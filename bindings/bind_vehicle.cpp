@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +26,38 @@ using ComplexArray = py::array_t<Complex, py::array::c_style | py::array::forcec
 using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
 
 namespace {
+
+/// A rail receptance table (rows on positive, increasing frequencies) with its breaks, checked.
+railvib::vehicle::RailTable read_table(const RealArray& table_frequency, const ComplexArray& table,
+                                       const RealArray& table_breaks) {
+  if (table.ndim() != 2 || static_cast<std::size_t>(table.shape(0)) != length_of(table_frequency, "table_frequency"))
+    throw std::invalid_argument("table must be (n_table_frequency, n_distances)");
+  const std::size_t rows = static_cast<std::size_t>(table.shape(0));
+  if (rows == 0) throw std::invalid_argument("the rail receptance table must not be empty");
+  railvib::vehicle::RailTable rail{{}, table.data(), static_cast<std::size_t>(table.shape(1))};
+  for (std::size_t r = 0; r < rows; ++r) {
+    const Real f = table_frequency.data()[r];
+    if (!(f > 0.0) || (r > 0 && !(f > table_frequency.data()[r - 1])))
+      throw std::invalid_argument("table_frequency must be positive and increasing");
+    rail.log_frequency.push_back(std::log(f));
+  }
+  // the breaks: increasing, inside the table, none on a row (each piece between them holds a row)
+  const std::size_t breaks = length_of(table_breaks, "table_breaks");
+  std::size_t row = 0;
+  for (std::size_t b = 0; b < breaks; ++b) {
+    const Real f = table_breaks.data()[b];
+    if (!(f > table_frequency.data()[0] && f < table_frequency.data()[rows - 1]) ||
+        (b > 0 && !(f > table_breaks.data()[b - 1])))
+      throw std::invalid_argument("table_breaks [Hz] must be increasing and strictly inside the table's frequencies");
+    const std::size_t below = row;
+    while (row < rows && table_frequency.data()[row] < f) ++row;
+    if (row == below || table_frequency.data()[row] == f)
+      throw std::invalid_argument("table_breaks [Hz]: every piece of the table between breaks must hold a row, "
+                                  "and no break may equal a table frequency");
+    rail.log_breaks.push_back(std::log(f));
+  }
+  return rail;
+}
 
 /// The train and the rail table of coupling_matrices / reduced_forces, checked.
 struct Coupling {
@@ -57,32 +90,7 @@ Coupling read_coupling(const RealArray& omega, Real speed, const RealArray& posi
       throw std::invalid_argument("each vehicle block must be (n_omega, k, k)");
     train.blocks.push_back({start, static_cast<std::size_t>(block.shape(1)), block.data()});
   }
-  if (table.ndim() != 2 || static_cast<std::size_t>(table.shape(0)) != length_of(table_frequency, "table_frequency"))
-    throw std::invalid_argument("table must be (n_table_frequency, n_distances)");
-  const std::size_t rows = static_cast<std::size_t>(table.shape(0));
-  if (rows == 0) throw std::invalid_argument("the rail receptance table must not be empty");
-  out.rail = railvib::vehicle::RailTable{{}, table.data(), static_cast<std::size_t>(table.shape(1))};
-  for (std::size_t r = 0; r < rows; ++r) {
-    const Real f = table_frequency.data()[r];
-    if (!(f > 0.0) || (r > 0 && !(f > table_frequency.data()[r - 1])))
-      throw std::invalid_argument("table_frequency must be positive and increasing");
-    out.rail.log_frequency.push_back(std::log(f));
-  }
-  // the breaks: increasing, inside the table, none on a row (each piece between them holds a row)
-  const std::size_t breaks = length_of(table_breaks, "table_breaks");
-  std::size_t row = 0;
-  for (std::size_t b = 0; b < breaks; ++b) {
-    const Real f = table_breaks.data()[b];
-    if (!(f > table_frequency.data()[0] && f < table_frequency.data()[rows - 1]) ||
-        (b > 0 && !(f > table_breaks.data()[b - 1])))
-      throw std::invalid_argument("table_breaks [Hz] must be increasing and strictly inside the table's frequencies");
-    const std::size_t below = row;
-    while (row < rows && table_frequency.data()[row] < f) ++row;
-    if (row == below || table_frequency.data()[row] == f)
-      throw std::invalid_argument("table_breaks [Hz]: every piece of the table between breaks must hold a row, "
-                                  "and no break may equal a table frequency");
-    out.rail.log_breaks.push_back(std::log(f));
-  }
+  out.rail = read_table(table_frequency, table, table_breaks);
   train.validate(out.rail.distances);
   return out;
 }
@@ -142,6 +150,52 @@ void register_vehicle(py::module_& m) {
       py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
       py::arg("table_breaks") = RealArray(0),
       "Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)");
+
+  m.def(
+      "observation_forces",
+      [](const RealArray& omega, const RealArray& wavenumber, Real speed, const RealArray& positions,
+         const IndexArray& distance_index, const RealArray& contact_compliance,
+         const std::vector<std::pair<std::size_t, ComplexArray>>& blocks, const RealArray& table_frequency,
+         const ComplexArray& table, const RealArray& table_breaks, const std::optional<RealArray>& coarser_frequency,
+         const std::optional<ComplexArray>& coarser_table) -> py::object {
+        const Coupling k = read_coupling(omega, speed, positions, distance_index, contact_compliance, blocks,
+                                         table_frequency, table, table_breaks);
+        const std::size_t n = k.n, M = k.M;
+        if (length_of(wavenumber, "wavenumber") != n)
+          throw std::invalid_argument("wavenumber must have one value per excitation frequency");
+        if (coarser_frequency.has_value() != coarser_table.has_value())
+          throw std::invalid_argument("coarser_frequency and coarser_table go together");
+        std::optional<railvib::vehicle::RailTable> coarser;
+        if (coarser_table) {
+          coarser = read_table(*coarser_frequency, *coarser_table, table_breaks);
+          if (coarser->distances != k.rail.distances)
+            throw std::invalid_argument("coarser_table must have the table's distances");
+        }
+        const auto shape = std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)};
+        py::array_t<Complex> Q(shape), Q_coarser(coarser ? shape : std::vector<py::ssize_t>{0, 0});
+        Complex* q_out = Q.mutable_data();
+        Complex* qc_out = Q_coarser.mutable_data();
+        const Real* w = omega.data();
+        const Real* beta = wavenumber.data();
+        {
+          py::gil_scoped_release release;
+          railvib::vehicle::ObservationWorkspace work;
+          for (std::size_t i = 0; i < n; ++i) {
+            if (!std::isfinite(beta[i])) throw std::invalid_argument("wavenumber must be finite");
+            railvib::vehicle::observation_forces(k.train, k.rail, coarser ? &*coarser : nullptr, w, beta, i, speed,
+                                                 q_out + i * M, coarser ? qc_out + i * M : nullptr, work);
+          }
+        }
+        if (!coarser) return Q;
+        return py::make_tuple(Q, Q_coarser);
+      },
+      py::arg("omega"), py::arg("wavenumber"), py::arg("speed"), py::arg("positions"), py::arg("distance_index"),
+      py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
+      py::arg("table_breaks") = RealArray(0), py::arg("coarser_frequency") = py::none(),
+      py::arg("coarser_table") = py::none(),
+      "Q~ (n_omega, M) = -conj(e*) o C^-T e*, e*_l = exp(-i beta*_i a_l), C as coupling_matrices at omega_i "
+      "(the forces as the ground at a fixed point sees them); with coarser_frequency and coarser_table (rows of "
+      "the table) also the same forces read from that table: (Q~, Q~_coarser), one factorisation per node");
 
   m.def(
       "solve",

@@ -146,3 +146,22 @@ def test_observation_forces_give_the_same_sum_over_the_axles():
     direct = np.sum(P * np.exp(-1j * beta_star[:, None] * a[None]), axis=1)
     observed = np.sum(Q * np.exp(1j * ((omega - c * beta_star) / c)[:, None] * a[None]), axis=1)
     np.testing.assert_allclose(observed, direct, rtol=1e-9)
+
+
+@pytest.mark.parametrize("coaches", [1, 7])
+def test_observation_forces_of_the_coarser_rows_are_those_of_that_table(coaches):
+    # the pair (Q~, Q~ coarser) of one call is the forces of the table and those of its rows
+    # alone, each as a call of its own would give them: in the engine (one coach, 4 axles)
+    # and in LAPACK (7 coaches, 28 axles, beyond ENGINE_SOLVE_ORDER), to the bit
+    m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")] * coaches),
+                      rv.TrackGround(rv.presets.track("sheng2004_lighter"), WINKLER))
+    c = 30.0
+    table_f = np.geomspace(1.0, 100.0, 9)
+    table = m.rail_receptance_table(table_f, c)
+    rows = np.array([0, 2, 4, 6, 8])
+    omega = 2 * np.pi * np.array([1.7, -3.3, 12.0, 55.0, -80.0])
+    beta_star = np.array([0.3, -1.2, 2.0, -0.1, 0.7])
+    Q, Q_coarser = m.observation_forces(omega, beta_star, c, table_f, table, coarser_rows=rows)
+    assert np.array_equal(Q, m.observation_forces(omega, beta_star, c, table_f, table))
+    assert np.array_equal(Q_coarser, m.observation_forces(omega, beta_star, c, table_f[rows], table[rows]))
+    assert not np.allclose(Q, Q_coarser, rtol=1e-6)   # the interpolants differ: the test sees the rows

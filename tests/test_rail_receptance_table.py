@@ -71,9 +71,10 @@ def test_the_slab_table_is_cut_at_both_crossings_with_a_row_on_each_side():
 
     forces_of = model.observation_forces
 
-    def observation_forces(omega, wavenumber, speed, table_frequency, table_values, table_breaks=()):
+    def observation_forces(omega, wavenumber, speed, table_frequency, table_values, table_breaks=(),
+                           coarser_rows=None):
         seen.setdefault("breaks", []).append(np.array(table_breaks))
-        return forces_of(omega, wavenumber, speed, table_frequency, table_values, table_breaks)
+        return forces_of(omega, wavenumber, speed, table_frequency, table_values, table_breaks, coarser_rows)
 
     model.rail_receptance_table = rail_receptance_table
     model.observation_forces = observation_forces

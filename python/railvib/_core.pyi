@@ -8,7 +8,7 @@ int64 arrays), 1D unless stated; results are new numpy arrays.
 """
 
 from collections.abc import Sequence
-from typing import Any, ClassVar, TypedDict
+from typing import Any, ClassVar, Optional, TypedDict, Union
 
 import numpy
 from numpy.typing import ArrayLike, NDArray
@@ -251,6 +251,24 @@ def reduced_forces(
     table_breaks: ArrayLike = ...,
 ) -> NDArray[numpy.complex128]:
     """Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)"""
+
+def observation_forces(
+    omega: ArrayLike,
+    wavenumber: ArrayLike,
+    speed: float,
+    positions: ArrayLike,
+    distance_index: ArrayLike,
+    contact_compliance: ArrayLike,
+    blocks: Sequence[tuple[int, ArrayLike]],
+    table_frequency: ArrayLike,
+    table: ArrayLike,
+    table_breaks: ArrayLike = ...,
+    coarser_frequency: Optional[ArrayLike] = None,
+    coarser_table: Optional[ArrayLike] = None,
+) -> Union[NDArray[numpy.complex128], tuple[NDArray[numpy.complex128], NDArray[numpy.complex128]]]:
+    """Q~ (n_omega, M) = -conj(e*) o C^-T e*, e*_l = exp(-i beta*_i a_l) at the wavenumbers beta*_i [rad/m], C as
+    coupling_matrices at omega_i; with coarser_frequency and coarser_table (rows of the table, the same breaks)
+    also the forces read from that table, returned as (Q~, Q~_coarser): one factorisation per node"""
 
 def solve(matrices: ArrayLike, rhs: ArrayLike) -> NDArray[numpy.complex128]:
     """X (n, N, K) solving matrices[i] X[i] = rhs[i] (partial pivoting; small N, where a batched LAPACK call pays more per matrix than for the arithmetic)"""

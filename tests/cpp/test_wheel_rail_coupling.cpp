@@ -146,3 +146,43 @@ TEST(several_axles_match_a_direct_solve) {
   const Real zero = 0.0;
   CHECK_THROWS(reduced_forces(train, rail, &zero, 1, c, Q));
 }
+
+TEST(observation_forces_solve_the_transposed_system_for_both_tables) {
+  // Q~ = -conj(e*) o C^-T e* at one node, the coarser table's forces alike, against Eigen's LU
+  // of C assembled by coupling_matrix: three axles, two vehicles (as the direct-solve test).
+  const std::vector<Real> a{9.3, 6.7, -4.0};
+  std::vector<std::size_t> index(9);
+  std::vector<Complex> table(3 * 9);
+  for (std::size_t l = 0; l < 3; ++l)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Real d = a[l] - a[k];
+      index[l * 3 + k] = l * 3 + k;
+      for (std::size_t r = 0; r < 3; ++r)  // three rows that differ: the two tables differ at 17 Hz
+        table[r * 9 + l * 3 + k] = Complex(1e-9 / (1.0 + std::abs(d)), -2e-10 * std::cos(d + r));
+    }
+  RailTable rail{{std::log(0.5), std::log(20.0), std::log(500.0)}, table.data(), 9};
+  std::vector<Complex> ends(table.begin(), table.begin() + 9);
+  ends.insert(ends.end(), table.begin() + 18, table.end());
+  RailTable coarser{{std::log(0.5), std::log(500.0)}, ends.data(), 9};
+  std::vector<Complex> first{Complex(-1e-9, 1e-10), Complex(2e-10, 0.0), Complex(2e-10, 0.0), Complex(-1.5e-9, 3e-10)};
+  std::vector<Complex> second{Complex(5e-10, -2e-10)};
+  TrainLayout train{a, index, {1 / 2.1e9, 1 / 2.1e9, 0.0}, {{0, 2, first.data()}, {2, 1, second.data()}}};
+  const Real omega = 2 * pi * 17.0, beta = 0.41, c = 50.0;
+  Complex Q[3], Qc[3];
+  ObservationWorkspace work;
+  observation_forces(train, rail, &coarser, &omega, &beta, 0, c, Q, Qc, work);
+  for (const auto& [table_of, forces] : {std::pair{&rail, Q}, std::pair{&coarser, Qc}}) {
+    Eigen::Matrix3cd C;
+    Eigen::Vector3cd e, star;
+    coupling_matrix(train, *table_of, &omega, 0, c, C, e);
+    for (int l = 0; l < 3; ++l) star(l) = std::polar(1.0, -beta * a[static_cast<std::size_t>(l)]);
+    const Eigen::Vector3cd x = C.transpose().partialPivLu().solve(star);
+    // two eliminations of a well-conditioned 3 x 3: rounding, 1e-12 of |Q~| ~ 1e9
+    for (int l = 0; l < 3; ++l) CHECK_NEAR(forces[l], -std::conj(star(l)) * x(l), 1e-12 * std::abs(x(l)));
+  }
+  CHECK(std::abs(Q[0] - Qc[0]) > 1e-3 * std::abs(Q[0]));  // the two tables did differ
+  // without the coarser table: the same first forces
+  Complex again[3];
+  observation_forces(train, rail, nullptr, &omega, &beta, 0, c, again, nullptr, work);
+  for (int l = 0; l < 3; ++l) CHECK(again[l] == Q[l]);
+}

@@ -143,7 +143,7 @@ class CoupledModel(Protocol):
 
 
     def observation_forces(self, omega, wavenumber, speed, table_frequency, table_values,
-                           table_breaks=()) -> np.ndarray: ...
+                           table_breaks=(), coarser_rows=None): ...
 
 
 #: Band centres the prediction can compute [Hz] (IEC 61260-1 base-10): 1 to 250 Hz.
@@ -650,9 +650,8 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         if o.beta_star.size == 0:
             continue
         t0 = time.perf_counter()
-        Q = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency, table, table_breaks)   # (n, M)
-        Q_coarser = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency[coarser], table[coarser],
-                                             table_breaks)
+        Q, Q_coarser = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency, table, table_breaks,
+                                                coarser_rows=coarser)                            # (n, M) each
         t_force += time.perf_counter() - t0
         t0 = time.perf_counter()
         psd = roughness.two_sided_psd(o.big_omega / (TWO_PI * c))

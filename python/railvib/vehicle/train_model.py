@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from typing import Optional, TYPE_CHECKING
+from typing import Optional, TYPE_CHECKING, Union
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -215,7 +215,8 @@ class TrainModel:
         return -e * _solve(coupling, np.conj(e))
 
     def observation_forces(self, omega: ArrayLike, wavenumber: ArrayLike, speed: float, table_frequency: ArrayLike,
-                           table_values: ArrayLike, table_breaks: ArrayLike = ()) -> np.ndarray:
+                           table_values: ArrayLike, table_breaks: ArrayLike = (),
+                           coarser_rows: Optional[ArrayLike] = None) -> Union[np.ndarray, tuple]:
         """The forces of a unit harmonic (A = 1) as the ground at a fixed point sees them, (n, M):
         Q~_k with sum_l P_l(Omega) exp(-i beta* a_l) = sum_k Q~_k exp(i omega a_k / c), for
         excitation frequencies Omega [rad/s] (any sign, non-zero) and the wavenumbers beta*
@@ -228,17 +229,32 @@ class TrainModel:
         frequency only through C(Omega) and |U|^2: every fast phase along the train is in
         exp(i omega a_k / c), which the spectra apply exactly. Table and interpolation as
         :meth:`reduced_forces`.
-        """
-        beta = np.ascontiguousarray(wavenumber, dtype=float)
-        coupling, _ = self._coupling(omega, speed, table_frequency, table_values, table_breaks)
-        e = np.exp(-1j * beta[:, None] * self._positions[None, :])
-        return -np.conj(e) * _solve(np.swapaxes(coupling, 1, 2), e)
 
-    def _coupling(self, omega, speed, table_frequency, table_values, table_breaks=()):
-        """(C (n, M, M), exp(-i Omega a / c) (n, M)) at excitation frequencies Omega [rad/s],
-        assembled in the engine from the rail receptance table (see :meth:`reduced_forces`)."""
-        return _core.coupling_matrices(**self._coupling_arguments(omega, speed, table_frequency, table_values,
-                                                                  table_breaks))
+        coarser_rows: indices of rows of the table (each piece between the breaks keeping
+        rows): also the same forces read from those rows alone, returned as (Q~, Q~ coarser),
+        the prediction's estimate of the table's error. Up to ENGINE_SOLVE_ORDER axles both
+        are assembled and solved node by node in the engine, in one call
+        (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``); for longer trains the
+        engine assembles C and LAPACK's blocked kernels solve the batch (at 40 x 40 and up
+        they run several times faster than the engine's elimination).
+        """
+        arguments = self._coupling_arguments(omega, speed, table_frequency, table_values, table_breaks)
+        beta = np.ascontiguousarray(wavenumber, dtype=float)
+        tables = [(arguments["table_frequency"], arguments["table"])]
+        if coarser_rows is not None:
+            rows = np.asarray(coarser_rows)
+            tables.append((np.ascontiguousarray(tables[0][0][rows]), np.ascontiguousarray(tables[0][1][rows])))
+        if self._positions.size <= ENGINE_SOLVE_ORDER:
+            if coarser_rows is None:
+                return _core.observation_forces(wavenumber=beta, **arguments)
+            return _core.observation_forces(wavenumber=beta, coarser_frequency=tables[1][0],
+                                            coarser_table=tables[1][1], **arguments)
+        e = np.exp(-1j * beta[:, None] * self._positions[None, :])
+        forces = []
+        for frequency, values in tables:
+            coupling, _ = _core.coupling_matrices(**dict(arguments, table_frequency=frequency, table=values))
+            forces.append(-np.conj(e) * _solve(np.swapaxes(coupling, 1, 2), e))
+        return forces[0] if coarser_rows is None else tuple(forces)
 
     def _coupling_arguments(self, omega, speed, table_frequency, table_values, table_breaks=()) -> dict:
         """What the engine assembles C from: the vehicles' receptance blocks, the contact

@@ -2,9 +2,10 @@
 /// @file wheel_rail_coupling.hpp
 /// @brief The coupling matrices of a train for a unit roughness harmonic (paper Eq. 22) at
 /// many excitation frequencies (docs/model.md, 'Hertz contact and the wheel-rail forces'),
-/// and the reduced forces solved node by node from them (reduced_forces below; the caller,
+/// the reduced forces solved node by node from them (reduced_forces below; the caller,
 /// python/railvib/vehicle/train_model.py, batches the dense solves of long trains in LAPACK
-/// instead, faster than this elimination for the 40 x 40 of a 10-coach train).
+/// instead), and the observation forces of the spectra with those of the table's error
+/// estimate for short trains (observation_forces below).
 ///
 /// A roughness harmonic exp(i beta x) at Omega = c beta reaches axle l (at x = a_l + c t) with
 /// the phase e_l^* = exp(i beta a_l). With C = Sigma_T + Sigma_R + diag(1/k_H) (train
@@ -151,6 +152,43 @@ inline void reduced_forces(const TrainLayout& train, const RailTable& rail, cons
   for (std::size_t l = 0; l < M; ++l) Q[l] = std::conj(e[l]);
   railvib::detail::solve_in_place(C, Q, static_cast<int>(M), 1);
   for (std::size_t l = 0; l < M; ++l) Q[l] *= -e[l];
+}
+
+/// @brief What observation_forces keeps between nodes (no allocation per node).
+struct ObservationWorkspace {
+  std::vector<Complex> A, observed, x, e, scratch;
+};
+
+/// @brief The observation forces Q~ = -conj(e*) o C^-T e* (M values into Q) at node i, with
+/// e*_l = exp(-i beta*_i a_l) (python/railvib/vehicle/train_model.py, observation_forces),
+/// and, when `coarser` is given, the same with the rail receptances read from that table
+/// (every other row of `rail`: the table's error estimate) into Q_coarser.
+///
+/// C^T is assembled in A (C written through a column-major view of a row-major buffer),
+/// solved by elimination with partial pivoting (solve_in_place); the coarser system likewise. For the few axles of one or two vehicles the two
+/// systems cost less than the calls, arrays and transposes of assembling and solving them
+/// from Python; a long train's 40 x 40 and larger are solved faster by LAPACK's blocked
+/// kernels (the caller batches them there).
+inline void observation_forces(const TrainLayout& train, const RailTable& rail, const RailTable* coarser,
+                               const Real* omega, const Real* beta, std::size_t i, Real speed, Complex* Q,
+                               Complex* Q_coarser, ObservationWorkspace& w) {
+  using ColMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
+  const std::size_t M = train.axles();
+  const int N = static_cast<int>(M);
+  w.A.resize(M * M);
+  w.e.resize(M);
+  // e* (cos and sin of -beta* a_l: numpy's exp(-1j x) to the bit)
+  w.observed.resize(M);
+  for (std::size_t l = 0; l < M; ++l) w.observed[l] = std::polar(1.0, -beta[i] * train.positions[l]);
+  const RailTable* tables[2] = {&rail, coarser};
+  Complex* out[2] = {Q, Q_coarser};
+  for (int t = 0; t < (coarser ? 2 : 1); ++t) {
+    coupling_matrix(train, *tables[t], omega, i, speed, Eigen::Map<ColMajor>(w.A.data(), N, N),
+                    Eigen::Map<Eigen::VectorXcd>(w.e.data(), N), &w.scratch);
+    w.x = w.observed;
+    railvib::detail::solve_in_place(w.A.data(), w.x.data(), N, 1);
+    for (std::size_t l = 0; l < M; ++l) out[t][l] = -std::conj(w.observed[l]) * w.x[l];
+  }
 }
 
 }  // namespace railvib::vehicle
