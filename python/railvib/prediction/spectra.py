@@ -107,6 +107,7 @@ from numpy.typing import ArrayLike
 
 from .. import _core, progress
 from ..ground import table_cache as ground_table_cache
+from ..axle_distances import distinct_axle_distances
 from ..checks import finite_array, finite_number
 from ..cores import available_cores, one_blas_thread
 from ..conventions import REFERENCE_VELOCITY, TWO_PI
@@ -687,7 +688,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     # the quadratic form phi^T R conj(phi) = Re sum_d r_d exp(i 2 pi f d / c), r_d the sum of
     # R_lm over the pairs at axle distance d = a_l - a_m: one term per distinct distance (13
     # for a Mk 3, about 250 for 10 coaches, where the pairs are 16 and 1600)
-    distance, pair = np.unique((positions[:, None] - positions[None, :]).ravel(), return_inverse=True)
+    distance, pair, representative = distinct_axle_distances(positions)
     order = np.argsort(pair.ravel(), kind="stable")
     starts = np.flatnonzero(np.r_[True, np.diff(pair.ravel()[order]) != 0])
 
@@ -697,7 +698,9 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         return coherent, np.add.reduceat(rest.reshape(rest.shape[:2] + (-1,))[..., order], starts, axis=-1)
 
     coherent, rest = factors(D)
-    lags = np.exp(1j * TWO_PI * fine[:, None] * distance[None, :] / c)                        # (n_fine, n_d)
+    # exp(i 2 pi f d / c) (n_fine, n_d) as phi_l conj(phi_m) of a pair at d: a product, not an
+    # exponential of an argument of up to 1e4 rad (170 ns each: 1.4 s of a 10-coach prediction)
+    lags = phases[:, representative[:, 0]] * np.conj(phases[:, representative[:, 1]])
     x, xf, x_qs = np.log(coarse), np.log(fine), np.log(qs_frequency)
     dynamic, quasi = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)
     # the same through every other coarse frequency (the ends kept): the interpolation's error

@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..axle_distances import distinct_axle_distances
 from ..checks import finite_array, finite_number
 from ..conventions import TWO_PI
 from ..track.track_ground import TrackGround
@@ -115,8 +116,7 @@ class TrainModel:
         self.tolerance = finite_number("tolerance", tolerance, minimum=0.0, maximum=0.1, minimum_inclusive=False)
         positions = np.asarray(train.axle_positions, dtype=float)
         self._positions = positions
-        self._distances, index = np.unique(positions[:, None] - positions[None, :], return_inverse=True)
-        self._distance_index = index.reshape(positions.size, positions.size)
+        self._distances, self._distance_index, _ = distinct_axle_distances(positions)
         self._contact = np.asarray(train.contact_stiffness, dtype=float)
         self._last_blocks = None   # (omega's bytes, the vehicle blocks there): _vehicle_blocks
 
