@@ -728,24 +728,30 @@ def _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u
     first, weights = _lagrange_stencils(x, xf)
     first_qs, weights_qs = _lagrange_stencils(x_qs, xf)
     n_y = u_qs.shape[1]
-    dynamic = np.empty((n_y, xf.size))
+    p = weights.shape[1]
     quasi = np.empty((n_y, xf.size))
-    # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
-    # interpolated, the phases exact; fine points in blocks of ~1e6 gathered entries of r_d
-    stencil = first[:, None] + np.arange(weights.shape[1])                     # (n_fine, p)
-    block = max(1, int(1e6 // (stencil.shape[1] * max(rest.shape[-1], phases.shape[1]))))
     for iy in range(n_y):
         # U itself, not log |U|^2: U passes through zero where the quasi-static basin at y
         # changes sign (at 60 m/s, 5 m near 2 Hz |U|^2 falls 30 dB and rises again within a
         # band), which a log cannot follow and a smooth complex U can
         u = _interpolated(first_qs, weights_qs, u_qs[:, iy])
         quasi[iy] = np.abs(u) ** 2 * phase_qs
-        for start in range(0, xf.size, block):
-            at = slice(start, start + block)
-            ph, w, st = phases[at], weights[at], stencil[at]
-            q = np.einsum("fa,fal->fl", w, coherent[st, iy])
-            forms = np.einsum("fd,fad->fa", lags[at], rest[st, iy]).real
-            dynamic[iy, at] = np.abs(np.sum(q * ph, axis=1)) ** 2 + np.sum(w * forms, axis=1)
+    # P_w = |sum_l q_l phi_l|^2 + phi^T R conj(phi), phi_l = exp(i 2 pi f a_l / c): q and R
+    # interpolated, the phases exact. The fine points of one stencil share its p coarse rows:
+    # sum_a w_a (sum_l phi_l q_l^(a)) and Re sum_a w_a (sum_d lag_d r_d^(a)) are, for all of
+    # them, all receivers and all p rows at once, two matrix products (BLAS) of their phases
+    # and lags against the rows' q (p n_y, M) and r (p n_y, n_d)
+    coherent_sum = np.empty((xf.size, n_y), dtype=complex)
+    forms = np.empty((xf.size, n_y))
+    starts = np.flatnonzero(np.r_[True, np.diff(first) != 0])
+    for begin, end in zip(starts, np.r_[starts[1:], xf.size]):
+        rows = slice(first[begin], first[begin] + p)
+        w = weights[begin:end, :, None]                                            # (n_g, p, 1)
+        q = phases[begin:end] @ coherent[rows].reshape(p * n_y, -1).T              # (n_g, p n_y)
+        r = lags[begin:end] @ rest[rows].reshape(p * n_y, -1).T
+        coherent_sum[begin:end] = np.sum(w * q.reshape(-1, p, n_y), axis=1)
+        forms[begin:end] = np.sum(w * r.real.reshape(-1, p, n_y), axis=1)
+    dynamic = (np.abs(coherent_sum) ** 2 + forms).T
     return dynamic.clip(min=0.0), quasi
 
 
