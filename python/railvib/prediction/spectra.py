@@ -620,7 +620,6 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     timing["rail_receptance_frequencies"] = int(table_frequency.size) if all_omega.size else 0
 
     # 3. per coarse frequency: forces and D_lm
-    t_force = t_sum = 0.0
     n_axles = positions.size
     D = np.zeros((coarse.size, y.size, n_axles, n_axles), dtype=complex)
     u_qs = np.array([o.u_qs for o in observations]).reshape(coarse.size, y.size)
@@ -645,24 +644,29 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         merged = np.empty((qs_frequency.size, y.size), dtype=complex)
         merged[0::2], merged[1::2] = u_qs, np.array(extra).reshape(middle.size, y.size)
         u_qs = merged
-    # D with the forces read from every other row of the table too (its error estimate)
+    # D with the forces read from every other row of the table too (its error estimate); the
+    # observation frequencies are independent (threads: the engine and LAPACK release the GIL)
     D_coarser = np.zeros_like(D)
-    for i, o in enumerate(observations):
+
+    def forces_at(i):
+        o = observations[i]
         if o.beta_star.size == 0:
-            continue
+            return 0.0, 0.0
         t0 = time.perf_counter()
         Q, Q_coarser = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency, table, table_breaks,
                                                 coarser_rows=coarser)                            # (n, M) each
-        t_force += time.perf_counter() - t0
-        t0 = time.perf_counter()
+        t1 = time.perf_counter()
         psd = roughness.two_sided_psd(o.big_omega / (TWO_PI * c))
         w = o.weight * psd / (TWO_PI * c ** 2)                                # dn = d beta*/2pi
         amp = np.abs(o.U) ** 2 * w[:, None]                                   # (n_nodes, n_y)
         # D_lm of every receiver in one batched product (BLAS)
         D[i] = np.matmul((Q[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(Q))
         D_coarser[i] = np.matmul((Q_coarser[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(Q_coarser))
-        t_sum += time.perf_counter() - t0
-    timing.update(forces=t_force, quadrature=t_sum)
+        return t1 - t0, time.perf_counter() - t1
+
+    with progress.task("wheel-rail forces", total=len(observations), unit="frequencies") as shown:
+        spent = _in_threads(forces_at, len(observations), settings.threads, shown)
+    timing.update(forces=sum(t for t, _ in spent), quadrature=sum(t for _, t in spent))
 
     # 4. fine frequency grid with the exact array factor
     t0 = time.perf_counter()

@@ -118,7 +118,6 @@ class TrainModel:
         self._positions = positions
         self._distances, self._distance_index, _ = distinct_axle_distances(positions)
         self._contact = np.asarray(train.contact_stiffness, dtype=float)
-        self._last_blocks = None   # (omega's bytes, the vehicle blocks there): _vehicle_blocks
 
     @property
     def axle_positions(self) -> np.ndarray:
@@ -270,20 +269,12 @@ class TrainModel:
                     table_breaks=np.ascontiguousarray(table_breaks, dtype=float).reshape(-1))
 
     def _vehicle_blocks(self, omega: np.ndarray) -> list:
-        """[(first axle, Sigma_W)] of the vehicles at the excitation frequencies omega [rad/s]
-        (n, k, k) each. The last call's are kept and returned again for the same omega: the
-        prediction assembles C twice at every node (its forces, and those of its table's error
-        estimate, read from every other row), and the vehicles' receptances cost more than
-        the assembly and the solve together."""
-        key = omega.tobytes()
-        last = self._last_blocks
-        if last is not None and last[0] == key:
-            return last[1]
+        """[(first axle, Sigma_W)] of the vehicles at the excitation frequencies omega [rad/s],
+        (n, k, k) each."""
         blocks, start = [], 0
         for vehicle, block in self.train._vehicle_receptances(omega / TWO_PI):
             blocks.append((start, np.ascontiguousarray(block, dtype=complex)))
             start += vehicle.number_of_wheelsets
-        self._last_blocks = (key, blocks)   # one assignment: another thread sees old or new
         return blocks
 
     def predict(self, speed: float, distances: ArrayLike, roughness: RoughnessSpectrum, **options) -> Prediction:
