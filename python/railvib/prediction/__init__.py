@@ -5,6 +5,9 @@
 - :mod:`.track_waves`: the track-ground waves at one frequency, the near-real poles of the
   track's transfer to the ground that the beta* rule resolves (and :class:`UndampedWaveWarning`
   where one crosses the real axis).
+- :mod:`.undamped_crossings`: where such an undamped wave meets the moving-load lines (the
+  rail receptance jumps in the excitation frequency there), and the rail-receptance table
+  cut at those excitation frequencies.
 - :mod:`.input_checks`: what valid inputs can still get wrong (a roughness spectrum that
   misses a band's wavelengths, a receiver on the track's footprint), and the warnings.
 - :mod:`.passby`: the same model in time, passby time histories at the receivers, quasi-static

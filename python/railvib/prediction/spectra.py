@@ -40,8 +40,8 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    real zero of K_R), the moving-load lines meet it at Omega*/2pi = |f_u +- c beta_u / 2pi|
    and w_R jumps there (by the pole's wave; on either side it is analytic): the table is cut
    at each such crossing, with a row just either side of it, and every stencil takes its rows
-   from its own piece (:func:`_crossing_excitations`, :func:`_bracketed_rows`). Interpolated
-   across the jump, the slab's 63 Hz band at 60 m/s, 10 m, moved by 0.43 dB with where the
+   from its own piece (:mod:`railvib.prediction.undamped_crossings`). Interpolated across the
+   jump, the slab's 63 Hz band at 60 m/s, 10 m, moved by 0.43 dB with where the
    table's rows fell. The crossings are those of the waves the observation frequencies
    follow, so those of the bands asked and their neighbours (a wave undamped far outside
    them is not seen).
@@ -116,7 +116,7 @@ from ..ground.under_track import MAXIMUM_SPEED
 from ..roughness.spectrum import RoughnessSpectrum
 from ..third_octave_bands import BandsLike, ThirdOctaveBands, as_bands, decibels, integrate_bands
 from ..track.critical_speed import CriticalSpeedWarning, critical_speed_or_none, speed_warning
-from . import track_waves
+from . import track_waves, undamped_crossings
 from .input_checks import roughness_coverage, warn_incomplete_coverage, warn_receivers_on_track
 
 @runtime_checkable
@@ -526,7 +526,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     def rule(f, waves=(), jumps=()):
         """The beta* nodes at f restricted to where P_z > 0: (beta*, weight, Omega). ``jumps``:
         excitation frequencies [Hz] > 0 where the forces jump (the crossings of undamped
-        track-ground waves, :func:`_crossing_excitations`): cell edges there too."""
+        track-ground waves, :mod:`railvib.prediction.undamped_crossings`): cell edges there too."""
         omega = TWO_PI * f
         # P_z = 0 outside [n_lo, n_hi]: Omega = omega + c beta* = +-2 pi c n there, cell edges;
         # and the forces jump at Omega = +-2 pi F (the rule is fourth order on smooth cells only)
@@ -592,9 +592,9 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
                 observations[o.frequency] = o
         observations = sorted(observations.values(), key=lambda o: o.frequency)
         # where an undamped track-ground wave meets the moving-load lines the forces jump in
-        # Omega (the rail receptances do, :func:`_crossing_excitations`): cell edges at the
-        # beta* of each jump, found only now that every frequency has been seen
-        crossings = _crossing_excitations(observations, c)
+        # Omega (the rail receptances do: railvib.prediction.undamped_crossings): cell edges at
+        # the beta* of each jump, found only now that every frequency has been seen
+        crossings = undamped_crossings.crossing_excitations(observations, c)
         jumps = [frequency for frequency, _ in crossings]
         if jumps:
             shown.update(shown.done, (shown.total or 0) + len(observations))
@@ -610,12 +610,13 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     # track-ground wave meets the moving-load lines (w_R jumps there)
     t0 = time.perf_counter()
     if all_omega.size:
-        table_frequency, table_breaks = _bracketed_rows(_rail_receptance_frequencies(all_omega, settings), crossings)
+        table_frequency, table_breaks = undamped_crossings.bracketed_rows(
+            _rail_receptance_frequencies(all_omega, settings), crossings)
         with progress.task("rail receptances", total=int(table_frequency.size), unit="frequencies") as shown, \
                 _engine_progress(shown):
             table = model.rail_receptance_table(table_frequency, c, threads=settings.threads)
         # every other row of each piece (its end rows kept): the table's error estimate
-        coarser = _every_other_row(table_frequency, table_breaks)
+        coarser = undamped_crossings.every_other_row(table_frequency, table_breaks)
     timing["rail_receptances"] = time.perf_counter() - t0
     timing["rail_receptance_frequencies"] = int(table_frequency.size) if all_omega.size else 0
 
@@ -720,7 +721,8 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     coherent, rest = factors(D_coarser)
     coarser_table = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)[0] + quasi
     timing["array_factor"] = time.perf_counter() - t0
-    return _SpectraResult(fine, dynamic, quasi, timing, sparse, _crossings(observations), coarser_table)
+    return _SpectraResult(fine, dynamic, quasi, timing, sparse, undamped_crossings.crossings(observations),
+                          coarser_table)
 
 
 def _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs):
@@ -774,108 +776,6 @@ class _SpectraResult:
     sparse: np.ndarray
     crossings: tuple
     coarser_table: np.ndarray
-
-
-def _crossing_brackets(observations) -> list:
-    """(left, right, wave, match): a track-ground ``wave`` at the observation ``left`` whose
-    counterpart ``match`` at the next one, ``right``, has a decay of the other sign (it
-    crossed the real axis in between)."""
-    found = []
-    for left, right in zip(observations[:-1], observations[1:]):
-        for wave in left.waves:
-            match = _counterpart(wave, right.waves)
-            if match is not None and np.sign(match.decay) != np.sign(wave.decay):
-                found.append((left, right, wave, match))
-    return found
-
-
-def _crossings(observations) -> tuple:
-    """(frequency [Hz], wavenumber [rad/m]) where a track-ground wave crosses the real axis
-    between consecutive observation frequencies (its decay changes sign; linear in f)."""
-    found = []
-    for left, right, wave, match in _crossing_brackets(observations):
-        t = wave.decay / (wave.decay - match.decay)
-        found.append((float(left.frequency + t * (right.frequency - left.frequency)),
-                      float(wave.wavenumber + t * (match.wavenumber - wave.wavenumber))))
-    return tuple(found)
-
-
-def _crossing_excitations(observations, speed: float) -> list:
-    """The excitation frequencies Omega*/2 pi [Hz] at which the moving-load lines meet an
-    undamped track-ground wave, each with the half-width of its bracket in ln f:
-    [(frequency, half-width)].
-
-    A wave that crosses the real axis at (f_u, +-beta_u) is a real zero of K_R(beta, omega)
-    (K_R is even in beta, and conj K_R(beta, omega) = K_R(-beta, -omega)): the zeros lie at
-    (+-beta_u, +-2 pi f_u). The moving-load line of Omega samples K_R at omega = Omega - c
-    beta, so it meets them at Omega* = +-2 pi f_u +- c beta_u, and the table, on |Omega|,
-    at |f_u +- c beta_u / 2 pi| (f_u - c beta_u / 2 pi < 0 when the speed exceeds the wave's
-    phase speed). The slab at 25 m/s: 86.70 -+ 6.81 Hz = 79.89 and 93.51 Hz. The crossing is
-    bracketed by the two observation frequencies between which the decay changes sign, and
-    so is Omega*: between the values of f +- c a / 2 pi at the two (a the wave's wavenumber
-    at each), taken as the half-width; the estimate is the linear one of :func:`_crossings`."""
-    found = []
-    for left, right, wave, match in _crossing_brackets(observations):
-        t = wave.decay / (wave.decay - match.decay)
-        for sign in (1.0, -1.0):
-            # the excitation frequency f + sign c a / 2 pi of the wave (f, a) at either end
-            lower = left.frequency + sign * speed * wave.wavenumber / TWO_PI
-            upper = right.frequency + sign * speed * match.wavenumber / TWO_PI
-            if lower * upper <= 0.0:
-                continue  # the bracket holds Omega* = 0: no table row there
-            estimate = abs(lower + t * (upper - lower))
-            half = max(abs(np.log(abs(lower) / estimate)), abs(np.log(abs(upper) / estimate)))
-            found.append((float(estimate), float(half)))
-    return sorted(found)
-
-
-#: The table's rows next to a crossing lie this many times the half-width of its bracket
-#: (in ln f) from the estimated crossing, and at least CROSSING_GAP: so both are on their own
-#: side of the true one. (The engine converges on either side to within 3e-6 of the slab's
-#: crossing in f: tests/test_moving_load.py.) The excitation frequencies between the
-#: estimate and the true crossing, a few 1e-4 in ln f, read the other side's extrapolation:
-#: the jump, over that width, moves a band's energy by far less than 0.01 dB.
-BRACKET_MARGIN = 1.5
-CROSSING_GAP = 1e-5
-
-
-def _bracketed_rows(grid: np.ndarray, crossings) -> tuple[np.ndarray, np.ndarray]:
-    """The rail-receptance table's frequencies [Hz] and its breaks [Hz] (the crossings inside
-    it): the logarithmic ``grid`` with a row either side of each crossing (``crossings``:
-    [(frequency, half-width)] from :func:`_crossing_excitations`) and the grid's rows within
-    half a grid spacing of it dropped, so that the rows of a piece next to a break are at
-    least about half a spacing apart (a stencil with two nearly coincident rows amplifies
-    the table's errors). A crossing whose bracket overlaps an earlier one's is not cut."""
-    x = np.log(grid)
-    if x.size < 2 or not crossings:
-        return grid, np.zeros(0)
-    h = float(np.min(np.diff(x)))
-    keep = np.ones(x.size, dtype=bool)
-    added, breaks = [], []
-    for frequency, half in crossings:
-        centre = np.log(frequency)
-        gap = min(max(BRACKET_MARGIN * half, CROSSING_GAP), 0.25 * h)
-        if not (x[0] < centre - gap and centre + gap < x[-1]):
-            continue
-        if added and centre - gap <= added[-1]:
-            continue
-        keep &= np.abs(x - centre) >= 0.5 * h
-        added += [centre - gap, centre + gap]
-        breaks.append(frequency)
-    if not breaks:
-        return grid, np.zeros(0)
-    return np.exp(np.sort(np.concatenate([x[keep], added]))), np.array(breaks)
-
-
-def _every_other_row(table_frequency: np.ndarray, breaks: np.ndarray) -> np.ndarray:
-    """Indices of every other row of each piece of the table between its breaks, the piece's
-    first and last rows kept (the coarser table of the error estimate)."""
-    piece = np.searchsorted(breaks, table_frequency)
-    rows = []
-    for k in np.unique(piece):
-        members = np.flatnonzero(piece == k)
-        rows.append(np.unique(np.append(members[::2], members[-1])))
-    return np.concatenate(rows)
 
 
 def _rail_receptance_frequencies(omega, settings: _Settings) -> np.ndarray:
@@ -968,15 +868,6 @@ def _followed_frequencies(observations) -> np.ndarray:
     return np.array(added)
 
 
-def _counterpart(wave, others):
-    """The wave among ``others`` (another frequency's) nearest ``wave`` in wavenumber, if within
-    a fifth of its wavenumber; else None."""
-    match = min(others, key=lambda o: abs(o.wavenumber - wave.wavenumber), default=None)
-    if match is None or abs(match.wavenumber - wave.wavenumber) > 0.2 * wave.wavenumber:
-        return None
-    return match
-
-
 def _wave_changes(waves, others) -> bool:
     """True if a wave of ``waves`` crosses the real axis towards its counterpart among
     ``others`` (the decay changes sign), or a refined one's counterpart (narrower than half a
@@ -984,7 +875,7 @@ def _wave_changes(waves, others) -> bool:
     a half-width that differs by more than WIDTH_CHANGE in ln. (A wave without a counterpart
     is not followed: it was not found at the other frequency, or it left the range.)"""
     for wave in waves:
-        match = _counterpart(wave, others)
+        match = undamped_crossings.counterpart(wave, others)
         if match is None:
             continue
         if np.sign(match.decay) != np.sign(wave.decay):
