@@ -131,7 +131,8 @@ from ..track.track_ground import ConvergenceWarning
 from .spectra import (DECAY, FORCE_POINTS_PER_DECADE, FREQUENCIES_PER_BAND, GROUND_TOLERANCE, QUADRATURE_POINTS,
                       _checked_case, _graded_edges, _ground_displacement, _interpolated, _lagrange_stencils,
                       _observation_frequencies, _positive_integer, _rail_receptance_table, _Settings,
-                      _slowest_wave_speed, _track_ground_waves)
+                      _slowest_wave_speed)
+from . import track_waves
 
 #: Node spacings per half-width of a track-ground wave beyond which the records do not follow
 #: it: the area under a Lorentzian |U|^2 peak from its 4-point interpolation on nodes h apart
@@ -553,7 +554,7 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
                                            GROUND_TOLERANCE, with_transfer=True)
         # the track-ground waves narrower than these nodes resolve (the slab's near 84-88 Hz):
         # nodes more than UNRESOLVED half-widths apart
-        narrow = [wave for wave in _track_ground_waves(tg, coarse[k], nodes, transfer[:-1])
+        narrow = [wave for wave in track_waves.waves_at(tg, coarse[k], nodes, transfer[:-1])
                   if wave.spacing > UNRESOLVED * wave.width]
         return U, narrow
 

@@ -546,7 +546,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         u_qs = U[-1] / c                                    # the quasi-static S per axle load
         U, transfer = U[:-1], transfer[:-1]
         # 2. the track-ground waves, from 1/T_G at the nodes; narrow ones get graded cells
-        waves = _track_ground_waves(tg, f, np.abs(beta_star), transfer)
+        waves = track_waves.waves_at(tg, f, np.abs(beta_star), transfer)
         narrow = [wave for wave in waves if wave.narrow]
         if narrow:
             old = beta_star
@@ -821,24 +821,6 @@ class _Observation:
     U: np.ndarray
     u_qs: np.ndarray
     waves: tuple
-
-
-def _track_ground_waves(track_ground, frequency: float, magnitude, transfer) -> list:
-    """The track-ground waves at ``frequency`` [Hz] (:mod:`railvib.prediction.track_waves`)
-    from T_G at the nodes' |beta*| [rad/m]: estimated from the samples of 1/T_G, refined by
-    exact evaluations of T_G (strip integrals at REFINE_TOLERANCE)."""
-    magnitude, first = np.unique(magnitude, return_index=True)
-    transfer = transfer[first]
-    usable = (magnitude > 0) & np.isfinite(transfer) & (transfer != 0)
-    roots, spacing = track_waves.candidates(magnitude[usable], 1.0 / transfer[usable])
-    if roots.size == 0:
-        return []
-
-    def inverse_transfer(beta):
-        transfer, _ = track_ground.ground_transfer(np.abs(beta), np.zeros(0), frequency,
-                                                   tolerance=track_waves.REFINE_TOLERANCE)
-        return 1.0 / transfer
-    return track_waves.refine(roots, spacing, inverse_transfer)
 
 
 #: Rounds of frequencies added to follow the narrow track-ground waves (each round splits

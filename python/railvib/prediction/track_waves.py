@@ -212,6 +212,25 @@ def refine(roots: np.ndarray, spacing: np.ndarray,
     return unique
 
 
+def waves_at(track_ground, frequency: float, magnitude, transfer) -> list[TrackWave]:
+    """The track-ground waves at ``frequency`` [Hz] from T_G (``transfer``) at the wavenumbers
+    |beta| ``magnitude`` [rad/m] (nodes of either sign, repeated or not): estimated from the
+    samples of 1/T_G (:func:`candidates`), refined (:func:`refine`) by exact evaluations of
+    T_G (``track_ground.ground_transfer``, strip integrals at REFINE_TOLERANCE)."""
+    magnitude, first = np.unique(magnitude, return_index=True)
+    transfer = transfer[first]
+    usable = (magnitude > 0) & np.isfinite(transfer) & (transfer != 0)
+    roots, spacing = candidates(magnitude[usable], 1.0 / transfer[usable])
+    if roots.size == 0:
+        return []
+
+    def inverse_transfer(beta):
+        transfer, _ = track_ground.ground_transfer(np.abs(beta), np.zeros(0), frequency,
+                                                   tolerance=REFINE_TOLERANCE)
+        return 1.0 / transfer
+    return refine(roots, spacing, inverse_transfer)
+
+
 def graded_edges(wave: TrackWave, cell: float) -> np.ndarray:
     """Cell edges across a narrow wave: a, a +- |d| 2^k (k = 0, 1, ...) below the extent
     EXTENT x ``cell`` (the ordinary cell width there [rad/m]), and a +- that extent."""
