@@ -56,11 +56,13 @@ def test_the_engine_never_interpolates_across_a_break():
 
 def test_the_slab_table_is_cut_at_both_crossings_with_a_row_on_each_side():
     # At 25 m/s the crossings are 86.70 -+ 1.711 x 25 / 2 pi = 79.89 and 93.51 Hz, from the
-    # wave the prediction follows (undamped_waves). The rows next to the first lie outside
-    # the engine's own bracket CROSSING_25, one each side; the grid's rows within half a
-    # spacing of a break are dropped (a stencil of nearly coincident rows would amplify the
-    # table's errors), so the pieces' rows are at least ~half a spacing apart but for the
-    # pair at each break. And the forces read the table with these breaks.
+    # wave the prediction follows (undamped_waves), and 118.80 -+ 2.564 x 25 / 2 pi = 108.60
+    # and 129.00 Hz, where the same wave crosses back, beyond the band (found by the search
+    # beyond the observation frequencies: test_undamped_crossings.py). The rows next to the
+    # first lie outside the engine's own bracket CROSSING_25, one each side; the grid's rows
+    # within half a spacing of a break are dropped (a stencil of nearly coincident rows would
+    # amplify the table's errors), so the pieces' rows are at least ~half a spacing apart but
+    # for the pair at each break. And the forces read the table with these breaks.
     model = slab_model()
     seen = {}
     table_of = model.rail_receptance_table
@@ -81,12 +83,12 @@ def test_the_slab_table_is_cut_at_both_crossings_with_a_row_on_each_side():
     with pytest.warns(rv.UndampedWaveWarning):
         p = model.predict(speed=25.0, distances=[10.0], roughness=rv.roughness.preset("combined_default"),
                           bands=(80.0, 80.0))
-    (f_u, beta_u), = p.undamped_waves
     breaks = seen["breaks"][0]
     assert all(np.array_equal(b, breaks) for b in seen["breaks"])
-    shift = beta_u * 25.0 / (2 * np.pi)
+    expected = sorted(f_u + sign * beta_u * 25.0 / (2 * np.pi) for f_u, beta_u in p.undamped_waves for sign in (-1, 1))
     # 1e-3 Hz: the linear estimate within its bracket (measured 2.6e-4 Hz off CROSSING_25)
-    np.testing.assert_allclose(breaks, [f_u - shift, f_u + shift], rtol=0, atol=1e-3)
+    np.testing.assert_allclose(breaks, expected, rtol=0, atol=1e-3)
+    assert breaks.size == 4                              # two crossings, each met by two lines
     assert breaks[0] == pytest.approx(np.mean(CROSSING_25), abs=1e-3)
     rows = seen["rows"]
     below = rows[rows < breaks[0]].max()
@@ -97,7 +99,7 @@ def test_the_slab_table_is_cut_at_both_crossings_with_a_row_on_each_side():
     at_break = np.array([np.any((rows[i] < breaks) & (breaks < rows[i + 1])) for i in range(rows.size - 1)])
     # the pair at a break is BRACKET_MARGIN x the bracket's half-width from it each side (the
     # bracket: the observation interval of the crossing, split to 0.2 % in f; measured 3.7e-3)
-    assert at_break.sum() == 2 and np.all(gaps[at_break] < 0.1 * spacing)
+    assert at_break.sum() == 4 and np.all(gaps[at_break] < 0.1 * spacing)
     # the grid's own spacing shrinks a little where it was resampled; half a spacing at least
     assert np.all(gaps[~at_break] > 0.45 * spacing)
 

@@ -349,20 +349,25 @@ def test_the_slab_band_of_its_narrow_wave_converges_and_its_error_is_bounded():
     difference = np.abs(default.level_total - refined.level_total)
     assert difference.max() < 0.1, difference
     assert np.all(difference <= default.level_error), (difference, default.level_error)
-    assert default.undamped_waves == ()
+    # no wave is undamped in these bands; the two found beyond them (86.70 and 118.80 Hz:
+    # test_undamped_crossings.py) only cut the rail-receptance table
+    assert [round(f, 1) for f, _ in default.undamped_waves] == [86.7, 118.8]
 
 
 def test_an_undamped_track_ground_wave_is_reported_and_its_band_unbounded():
     # The slab's wave crosses the real axis at 86.70 Hz, 1.711 rad/m (tests/test_track_waves.py
     # shows why): the 80 Hz band's energy is unbounded in the model. It is said (warning,
-    # undamped_waves) and its level_error is inf; the level itself stays finite.
+    # undamped_waves) and its level_error is inf; the level itself stays finite. The same wave
+    # crosses back at 118.80 Hz, beyond the 100 Hz band (upper edge 112.2 Hz): reported, as a
+    # crossing the rail-receptance table is cut at, with no warning.
     m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
                       rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004")))
     with pytest.warns(rv.UndampedWaveWarning, match=r"undamped at 86.7\d Hz .*80 Hz band"):
         p = m.predict(speed=25.0, distances=[5.0], roughness=rv.roughness.preset("combined_default"),
                       bands=(63.0, 100.0))
-    (frequency, wavenumber), = p.undamped_waves
+    (frequency, wavenumber), beyond = p.undamped_waves
     assert frequency == pytest.approx(86.70, abs=0.02) and wavenumber == pytest.approx(1.711, abs=2e-3)
+    assert beyond[0] > p.band_centres[-1] * 10 ** 0.05
     assert np.isinf(p.level_error[0, 1]) and np.all(np.isfinite(p.level_error[0, [0, 2]]))
     assert np.all(np.isfinite(p.level_total))
 

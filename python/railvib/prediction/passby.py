@@ -589,7 +589,7 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
     live &= amplitude > 0
     t1 = clock.perf_counter()
     omega = TWO_PI * m[live] * df
-    table_frequency, table = _rail_receptance_table(model, omega, c, settings)
+    table_frequency, table, _ = _rail_receptance_table(model, omega, c, settings)
     timing["rail_receptances"] = clock.perf_counter() - t1
     t1 = clock.perf_counter()
     forces = np.zeros((m.size, positions.size), dtype=complex)

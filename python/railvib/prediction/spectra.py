@@ -43,8 +43,13 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    from its own piece (:mod:`railvib.prediction.undamped_crossings`). Interpolated across the
    jump, the slab's 63 Hz band at 60 m/s, 10 m, moved by 0.43 dB with where the
    table's rows fell. The crossings are those of the waves the observation frequencies
-   follow, so those of the bands asked and their neighbours (a wave undamped far outside
-   them is not seen).
+   follow and of those found beyond them, wherever their crossings can meet the table's
+   range of |Omega| (:func:`railvib.prediction.undamped_crossings.searched_waves`): asked
+   for 1-63 Hz, the slab at 60 m/s has its jumps at 70.4 and 103.0 Hz from the wave
+   undamped at 86.70 Hz, which no observation frequency sees (unseen, the jumps were
+   interpolated across: the 63 Hz band at 10 m was up to 0.25 dB off the same band of a
+   1-100 Hz request, 0.13 at the default 40 rows per decade, as the rows fell; now within
+   0.01 dB).
 2. Quadrature in beta* per observation frequency (dn = d beta* / 2 pi): the two-point
    Gauss-Legendre rule on cells, so that the node spacing is about ``k_s /
    quadrature_points`` for ``|beta*| <= 2 k_s`` (k_s = 2 pi f / c_s, c_s the slowest
@@ -212,8 +217,10 @@ class Prediction:
     exposure_total [dB] (from the interpolation between observation frequencies and in the
     rail-receptance table; inf in a band whose energy is unbounded in the model: see
     undamped_waves).
-    undamped_waves: (frequency [Hz], wavenumber [rad/m]) of each track-ground wave that crosses
-    the real wavenumber axis (:class:`railvib.UndampedWaveWarning`).
+    undamped_waves: (frequency [Hz], wavenumber [rad/m]) of each track-ground wave found to
+    cross the real wavenumber axis: in a band (:class:`railvib.UndampedWaveWarning`, its
+    level_error inf) or beyond the bands, where the rail-receptance table's excitation
+    frequencies meet it (the table is cut there: railvib.prediction.undamped_crossings).
     """
 
     band_centres: np.ndarray
@@ -591,10 +598,24 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
             for o in _in_threads(lambda i: observe(added[i]), added.size, settings.threads, shown):
                 observations[o.frequency] = o
         observations = sorted(observations.values(), key=lambda o: o.frequency)
+        # the waves beyond the observation frequencies too, wherever their crossings can meet
+        # the moving-load lines of the rail-receptance table's excitation frequencies (the
+        # |Omega| of the nodes): railvib.prediction.undamped_crossings
+        t1 = time.perf_counter()
+        excitation = np.abs(np.concatenate([o.big_omega for o in observations])) / TWO_PI
+        waves = observations
+        if excitation.size:
+            def run(work, frequencies):
+                shown.update(shown.done, (shown.total or 0) + len(frequencies))
+                return _in_threads(lambda i: work(frequencies[i]), len(frequencies), settings.threads, shown)
+            waves = undamped_crossings.searched_waves(tg, c, slow, observations, (excitation.min(), excitation.max()),
+                                                      settings.quadrature_points, settings.ground_tolerance, run)
+        timing["wave_search"] = time.perf_counter() - t1
+        timing["searched_frequencies"] = len(waves) - len(observations)
         # where an undamped track-ground wave meets the moving-load lines the forces jump in
-        # Omega (the rail receptances do: railvib.prediction.undamped_crossings): cell edges at
-        # the beta* of each jump, found only now that every frequency has been seen
-        crossings = undamped_crossings.crossing_excitations(observations, c)
+        # Omega (the rail receptances do): cell edges at the beta* of each jump, found only
+        # now that every frequency has been seen
+        crossings = undamped_crossings.crossing_excitations(waves, c)
         jumps = [frequency for frequency, _ in crossings]
         if jumps:
             shown.update(shown.done, (shown.total or 0) + len(observations))
@@ -602,7 +623,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
                                        settings.threads, shown)
     base = coarse
     coarse = np.array([o.frequency for o in observations])
-    timing["ground"] = time.perf_counter() - t0
+    timing["ground"] = time.perf_counter() - t0 - timing["wave_search"]
     timing["observation_frequencies"] = int(coarse.size)
     all_omega = np.concatenate([o.big_omega for o in observations])
 
@@ -610,11 +631,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     # track-ground wave meets the moving-load lines (w_R jumps there)
     t0 = time.perf_counter()
     if all_omega.size:
-        table_frequency, table_breaks = undamped_crossings.bracketed_rows(
-            _rail_receptance_frequencies(all_omega, settings), crossings)
-        with progress.task("rail receptances", total=int(table_frequency.size), unit="frequencies") as shown, \
-                _engine_progress(shown):
-            table = model.rail_receptance_table(table_frequency, c, threads=settings.threads)
+        table_frequency, table, table_breaks = _rail_receptance_table(model, all_omega, c, settings, crossings)
         # every other row of each piece (its end rows kept): the table's error estimate
         coarser = undamped_crossings.every_other_row(table_frequency, table_breaks)
     timing["rail_receptances"] = time.perf_counter() - t0
@@ -721,8 +738,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     coherent, rest = factors(D_coarser)
     coarser_table = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)[0] + quasi
     timing["array_factor"] = time.perf_counter() - t0
-    return _SpectraResult(fine, dynamic, quasi, timing, sparse, undamped_crossings.crossings(observations),
-                          coarser_table)
+    return _SpectraResult(fine, dynamic, quasi, timing, sparse, undamped_crossings.crossings(waves), coarser_table)
 
 
 def _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs):
@@ -787,13 +803,20 @@ def _rail_receptance_frequencies(omega, settings: _Settings) -> np.ndarray:
     return np.geomspace(f_lo, f_hi, count) if f_hi > f_lo else np.array([f_lo, f_lo * 1.0001])
 
 
-def _rail_receptance_table(model, omega, speed: float, settings: _Settings):
-    """The rail receptances w_R at the distinct axle distances on the grid of
-    :func:`_rail_receptance_frequencies`: (table_frequency [Hz], table (n_table,
-    n_distances)), read by ``model.reduced_forces`` (the passby's: it does not follow the
-    track-ground waves, so it knows no crossings to cut the table at)."""
-    table_frequency = _rail_receptance_frequencies(omega, settings)
-    return table_frequency, model.rail_receptance_table(table_frequency, speed, threads=settings.threads)
+def _rail_receptance_table(model, omega, speed: float, settings: _Settings, crossings=()):
+    """The rail receptances w_R at the distinct axle distances for the excitation frequencies
+    ``omega`` [rad/s]: (table_frequency [Hz], table (n_table, n_distances), breaks [Hz]), the
+    grid of :func:`_rail_receptance_frequencies` cut at the ``crossings`` [(frequency [Hz],
+    half-width)] of undamped track-ground waves (:func:`railvib.prediction.undamped_crossings.
+    bracketed_rows`), read by ``model.observation_forces`` or ``model.reduced_forces`` with
+    those breaks. The prediction's and the passby's alike: the only call on the moving-load
+    engine."""
+    table_frequency, breaks = undamped_crossings.bracketed_rows(_rail_receptance_frequencies(omega, settings),
+                                                                crossings)
+    with progress.task("rail receptances", total=int(table_frequency.size), unit="frequencies") as shown, \
+            _engine_progress(shown):
+        table = model.rail_receptance_table(table_frequency, speed, threads=settings.threads)
+    return table_frequency, table, breaks
 
 
 def _ground_displacement(track_ground, beta_star, offsets, frequency: float, tolerance: float,
@@ -831,9 +854,9 @@ FOLLOW_ROUNDS = 8
 #: most this factor (as ln): the peak's contribution to D, ~ 1/|d|, then changes by < 22 %
 #: per interval and the cubic interpolation in ln f follows it.
 WIDTH_CHANGE = 0.2
-#: Intervals narrower than this (in ln f) are not split: where a wave crosses the real axis
-#: its half-width goes to zero and no spacing follows it (track_waves, UndampedWaveWarning).
-SMALLEST_INTERVAL = 2e-3
+#: Intervals narrower than this (in ln f) are not split (where a wave crosses the real axis
+#: its half-width goes to zero and no spacing follows it): the crossings' own bracket width.
+SMALLEST_INTERVAL = undamped_crossings.SMALLEST_INTERVAL
 
 
 def _followed_frequencies(observations) -> np.ndarray:

@@ -10,36 +10,92 @@ frequencies: a row just either side of each, and every stencil within its own pi
 (:func:`bracketed_rows`; ``table_breaks`` of ``TrainModel.reduced_forces`` and
 ``observation_forces``).
 
-Here: which waves cross between two frequencies at which the waves were found
-(:func:`crossing_brackets`, :func:`crossings`), the excitation frequencies of their crossings
-(:func:`crossing_excitations`), and the table's rows and breaks (:func:`bracketed_rows`,
-:func:`every_other_row`).
+Which waves cross. Between two frequencies at which the waves were found, a wave whose
+counterpart (the nearest at the same slowness) has a decay of the other sign crossed in
+between (:func:`crossing_brackets`, :func:`crossings`; its excitation frequencies:
+:func:`crossing_excitations`). The prediction finds the waves at its observation
+frequencies, the passby at its coarse ones: the bands asked and a little beyond. But a wave
+undamped far from them still jumps the table wherever |f_u +- c beta_u / 2 pi| lies in the
+table's range of excitation frequencies (F_lo, F_hi) (the |Omega| of the nodes or harmonics;
+at 60 m/s, 1-100 Hz asked, 0.5-310 Hz): the slab's wave, undamped from 86.70 Hz on, crosses
+back at 118.80 Hz (2.564 rad/m), beyond a 1-100 Hz request, and its lines at 94.3 and
+143.3 Hz are inside that table. So the frequencies beyond are searched too
+(:func:`searched_waves`).
+
+Where to search. Only where the ground's stiffness under the track can be active. The
+ground itself is passive (Im G(kappa, omega) <= 0 at every wavenumber, omega > 0); the
+centreline compatibility weights it across the width, Im H(beta, 0) = (1/pi) int Im G(sqrt(
+beta^2 + gamma^2)) sinc(gamma b) d gamma, and sinc(gamma b) is negative only beyond gamma = pi
+/ b (b the contact half-width). |Im G| peaks at the ground's waves, kappa <= k = omega /
+c_slow (c_slow the slowest Rayleigh speed), and falls beyond them; where no peak lies at
+gamma = sqrt(kappa^2 - beta^2) > pi / b, the sinc's alternating lobes weight a falling
+function after a positive first one and Im H keeps the passive sign: the track on it is then
+passive and its waves damped. So an undamped wave has beta below sqrt(k^2 - (pi/b)^2)
+(:func:`active_wavenumber`; there is none below f = c_slow / 2b, 28.6 Hz for the paper's
+tracks on the Table 2 ground). That is an argument, not a theorem; checked on the Table 2
+ground, 5-400 Hz, where the active patches lie at 47-222 Hz and beta <= 0.36 k, well inside
+it (tests/test_undamped_crossings.py). With beta that bounded, the crossings can meet the table
+only from f = F_lo / (1 + c / c_slow) to F_hi / (1 - c / c_slow) (below the slowest wave
+speed) and F_hi + c beta_max / 2 pi (beta_max = WAVENUMBER_MAX, the k_G table's range)
+(:func:`search_frequencies`); at each frequency only the wavenumbers whose crossings can
+(:func:`search_window`) are sampled. The search costs one evaluation of T_G (one kappa-table
+of the ground, ~1 ms) per frequency searched: 21 for the default case on the heavier track at
+60 m/s (1-100 Hz), which has no undamped wave and whose levels are those without the search,
+bit for bit.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Optional
+
 import numpy as np
 
 from ..conventions import TWO_PI
+from ..ground.under_track import TABLE_RANGE
+from . import track_waves
+
+#: A wave's counterpart at another frequency lies within this fraction of its wavenumber (at
+#: the same slowness in the crossing search).
+MATCH = 0.2
+#: Intervals narrower than this (in ln f) are not split: where a wave crosses the real axis
+#: its half-width goes to zero and no spacing follows it (track_waves, UndampedWaveWarning);
+#: a crossing is bracketed to this width (0.2 % in f: its excitation frequencies to about
+#: as much, :func:`crossing_excitations`).
+SMALLEST_INTERVAL = 2e-3
+#: The frequencies searched beyond those observed (:func:`search_frequencies`) are this
+#: ratio apart, two per one-third octave: a wave must be recognised at the next one (its
+#: counterpart within MATCH at the same slowness), and the slab's wavenumber moved by 5 % in
+#: 2 % of frequency where its waves rearrange (103.5-105.6 Hz).
+SEARCH_RATIO = 10.0 ** 0.05
+#: The largest wavenumber searched [rad/m]: the k_G table's (railvib.ground.under_track.
+#: TABLE_RANGE), within which the moving-load lines are taken to stay (on the paper's tracks
+#: they sample |beta| <= ~40 rad/m).
+WAVENUMBER_MAX = TABLE_RANGE["wavenumber_max"]
 
 
-def counterpart(wave, others):
-    """The wave among ``others`` (another frequency's) nearest ``wave`` in wavenumber, if within
-    a fifth of its wavenumber; else None."""
-    match = min(others, key=lambda o: abs(o.wavenumber - wave.wavenumber), default=None)
-    if match is None or abs(match.wavenumber - wave.wavenumber) > 0.2 * wave.wavenumber:
+def counterpart(wave, others, scale: float = 1.0):
+    """The wave among ``others`` (another frequency's) nearest ``scale`` x the wavenumber of
+    ``wave``, if within MATCH of it; else None. With ``scale`` the ratio of the two
+    frequencies the waves are compared at the same slowness (phase speed), which a wave keeps
+    better than its wavenumber across a wide step: the slab's undamped wave went from 2.09 to
+    2.57 rad/m between 105.6 and 118.9 Hz, 23 % in wavenumber and 9 % in slowness."""
+    target = scale * wave.wavenumber
+    match = min(others, key=lambda o: abs(o.wavenumber - target), default=None)
+    if match is None or abs(match.wavenumber - target) > MATCH * target:
         return None
     return match
 
 
 def crossing_brackets(observations) -> list:
     """(left, right, wave, match): a track-ground ``wave`` at the observation ``left`` whose
-    counterpart ``match`` at the next one, ``right``, has a decay of the other sign (it
-    crossed the real axis in between)."""
+    counterpart ``match`` at the next one, ``right`` (at the same slowness), has a decay of
+    the other sign (it crossed the real axis in between). ``observations``: increasing in
+    frequency, each with ``frequency`` [Hz] and ``waves`` (TrackWaves)."""
     found = []
     for left, right in zip(observations[:-1], observations[1:]):
         for wave in left.waves:
-            match = counterpart(wave, right.waves)
+            match = counterpart(wave, right.waves, right.frequency / left.frequency)
             if match is not None and np.sign(match.decay) != np.sign(wave.decay):
                 found.append((left, right, wave, match))
     return found
@@ -132,3 +188,106 @@ def every_other_row(table_frequency: np.ndarray, breaks: np.ndarray) -> np.ndarr
         members = np.flatnonzero(piece == k)
         rows.append(np.unique(np.append(members[::2], members[-1])))
     return np.concatenate(rows)
+
+
+@dataclass(frozen=True)
+class WaveObservation:
+    """The track-ground waves (TrackWaves) found at one frequency [Hz]."""
+
+    frequency: float
+    waves: tuple
+
+
+def active_wavenumber(frequency: float, slow: float, half_width: float) -> float:
+    """The largest wavenumber [rad/m] at which the centreline stiffness k_G can be active at
+    ``frequency`` [Hz], sqrt(k^2 - (pi/b)^2), k = 2 pi f / slow (``slow`` the ground's slowest
+    wave speed [m/s], b the ``half_width`` of the track's contact [m]); 0 where k <= pi/b
+    (module docstring: Im H(beta, 0) = (1/pi) int Im G(sqrt(beta^2 + gamma^2)) sinc(gamma b)
+    d gamma has the passive sign unless a radiated wave of G lies where the sinc is negative,
+    gamma > pi / b)."""
+    k = TWO_PI * frequency / slow
+    edge = np.pi / half_width
+    return float(np.sqrt(k * k - edge * edge)) if k > edge else 0.0
+
+
+def search_window(frequency: float, speed: float, slow: float, half_width: float,
+                  excitation) -> Optional[tuple[float, float]]:
+    """The wavenumbers [rad/m] (lower, upper) at ``frequency`` f [Hz] where an undamped wave's
+    crossings can lie in the ``excitation`` range (F_lo, F_hi) [Hz], or None: the beta up to
+    min(:func:`active_wavenumber`, WAVENUMBER_MAX) with f + c beta / 2 pi, f - c beta / 2 pi
+    or c beta / 2 pi - f in it (``speed`` c [m/s])."""
+    lower, upper = excitation
+    top = min(active_wavenumber(frequency, slow, half_width), WAVENUMBER_MAX)
+    scale = TWO_PI / speed
+    pieces = [(scale * (lower - frequency), scale * (upper - frequency)),     # f + c beta / 2 pi
+              (scale * (frequency - upper), scale * (frequency - lower)),     # f - c beta / 2 pi > 0
+              (scale * (frequency + lower), scale * (frequency + upper))]     # c beta / 2 pi - f > 0
+    inside = [(max(a, 0.0), min(b, top)) for a, b in pieces if max(a, 0.0) < min(b, top)]
+    if not inside:
+        return None
+    return min(a for a, _ in inside), max(b for _, b in inside)
+
+
+def search_frequencies(observed, speed: float, slow: float, half_width: float, excitation) -> np.ndarray:
+    """The frequencies [Hz] searched outside the ``observed`` range (first, last) [Hz]:
+    SEARCH_RATIO apart outwards from its ends, wherever :func:`search_window` is not empty
+    for the ``excitation`` range (F_lo, F_hi) [Hz] widened by one SEARCH_RATIO (so that the
+    outermost one brackets a crossing just inside it): from f_a = slow / 2b (below it k_G is
+    passive) and F_lo / (1 + c / slow) (the + crossing, beta < 2 pi f / slow) up to F_hi + c
+    WAVENUMBER_MAX / 2 pi and, below the slowest wave speed, F_hi / (1 - c / slow) (the -
+    crossing)."""
+    first, last = observed
+    lower, upper = excitation[0] / SEARCH_RATIO, excitation[1] * SEARCH_RATIO
+    bottom = max(0.5 * slow / half_width, lower / (1.0 + speed / slow))
+    top = upper + speed * WAVENUMBER_MAX / TWO_PI
+    if speed < slow:
+        top = min(top, upper / (1.0 - speed / slow))
+    step = np.log(SEARCH_RATIO)
+    below = first * np.exp(-step * np.arange(1, max(0, int(np.ceil(np.log(first / bottom) / step))) + 1))
+    above = last * np.exp(step * np.arange(1, max(0, int(np.ceil(np.log(top / last) / step))) + 1))
+    candidates = np.concatenate([below[::-1], above])
+    return np.array([f for f in candidates if search_window(f, speed, slow, half_width, (lower, upper)) is not None])
+
+
+def searched_waves(track_ground, speed: float, slow: float, observations, excitation, points: int,
+                   tolerance: float, run=None) -> list:
+    """``observations`` (sorted in frequency, each with ``frequency`` [Hz] and ``waves``) with
+    the track-ground waves found beyond them, sorted: at :func:`search_frequencies`, and at
+    the midpoints of every interval that brackets a crossing (:func:`crossing_brackets`)
+    until it is narrower than SMALLEST_INTERVAL (in ln f).
+
+    ``track_ground``: the :class:`railvib.TrackGround` (on a LayeredGround); ``speed`` c
+    [m/s]; ``slow`` the ground's slowest wave speed [m/s]; ``excitation`` (F_lo, F_hi) [Hz]:
+    the |Omega| the rail-receptance table serves. At a searched frequency f, T_G is evaluated
+    (``ground_transfer`` at ``tolerance``) on nodes 2 pi f / (slow ``points``) apart (the
+    beta* rule's inner spacing) across :func:`search_window`, widened by MATCH and two
+    spacings so that a wave there is recognised from either neighbour, and its waves found
+    (:func:`railvib.prediction.track_waves.waves_at`). ``run(work, frequencies)`` ->
+    [work(f) for f in frequencies] (sequential by default; the caller's threads)."""
+    run = run or (lambda work, frequencies: [work(f) for f in frequencies])
+    half_width = 0.5 * track_ground.track.as_stack().contact_width
+    widened = (excitation[0] / SEARCH_RATIO, excitation[1] * SEARCH_RATIO)
+
+    def observe(frequency):
+        window = search_window(frequency, speed, slow, half_width, widened)
+        if window is None:
+            return WaveObservation(float(frequency), ())
+        spacing = TWO_PI * frequency / (slow * points)
+        lower = max(window[0] / (1.0 + MATCH) - 2.0 * spacing, 0.5 * spacing)
+        count = max(4, int(np.ceil((window[1] * (1.0 + MATCH) + 2.0 * spacing - lower) / spacing)) + 1)
+        nodes = lower + spacing * np.arange(count)
+        transfer, _ = track_ground.ground_transfer(nodes, np.zeros(0), frequency, tolerance=tolerance)
+        return WaveObservation(float(frequency), tuple(track_waves.waves_at(track_ground, frequency, nodes, transfer)))
+
+    merged = list(observations)
+    if not merged:
+        return merged
+    frequencies = search_frequencies((merged[0].frequency, merged[-1].frequency), speed, slow, half_width, excitation)
+    merged = sorted(merged + run(observe, frequencies), key=lambda o: o.frequency)
+    while True:
+        split = sorted({float(np.sqrt(left.frequency * right.frequency))
+                        for left, right, _, _ in crossing_brackets(merged)
+                        if np.log(right.frequency / left.frequency) >= SMALLEST_INTERVAL})
+        if not split:
+            return merged
+        merged = sorted(merged + run(observe, np.array(split)), key=lambda o: o.frequency)
