@@ -166,3 +166,33 @@ def test_quasistatic_record_converges_to_the_spectral_model(mk3, speed, default_
         worst.append(np.abs(p.levels("quasistatic") - prediction.level_quasistatic)[counted].max())
     assert worst[0] < default_worst + 0.05
     assert worst[1] < 0.1
+
+
+def test_the_slab_records_do_not_depend_on_where_the_table_rows_fall(monkeypatch):
+    # The slab at 60 m/s, 50-63 Hz: its wave is undamped at 86.70 Hz and again damped from
+    # 118.80 Hz (test_undamped_crossings.py), outside the records' coarse frequencies, and
+    # the moving-load lines of the harmonics at 70.4 and 103.0 Hz, 94.3 and 143.3 Hz meet it
+    # there: w_R jumps. The passby cuts its rail-receptance table there as predict does. With
+    # one seed (the same phases) the mean band energy of 40 realisations at 37 and 43 table
+    # rows per decade against 160: measured within 0.016 dB (the table's own convergence; the
+    # heavier track, with no crossing, within 0.03 dB for one realisation). Interpolated
+    # across the jumps, the 63 Hz band moved with where the rows fell: 0.07 and 0.22 dB off
+    # at 37 and 43 rows (5-20 m). Bounds: 0.05 dB after (as predict's,
+    # test_rail_receptance_table.py), more than 0.1 dB before, at 43 rows.
+    from railvib.prediction import passby as passby_module
+    from railvib.prediction import undamped_crossings
+    slab = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
+                         rv.TrackGround(rv.presets.track("sheng2004_slab"), rv.presets.ground("sheng2004")))
+
+    def energy(rows):
+        monkeypatch.setattr(passby_module, "FORCE_POINTS_PER_DECADE", rows)
+        p = slab.passby(60.0, [5.0, 10.0, 20.0], ROUGHNESS, realisations=40, seed=3, bands=rv.ThirdOctaveBands(50, 63))
+        return p.band_energy("total").mean(axis=0)
+
+    with pytest.warns(rv.ConvergenceWarning, match="narrower than the records' ground nodes"):
+        reference = energy(160)
+        worst = max(np.abs(10 * np.log10(energy(rows) / reference)).max() for rows in (37, 43))
+        monkeypatch.setattr(undamped_crossings, "crossing_excitations", lambda observations, speed: [])
+        uncut = np.abs(10 * np.log10(energy(43) / reference)).max()
+    assert worst < 0.05
+    assert uncut > 0.1

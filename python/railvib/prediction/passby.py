@@ -69,6 +69,14 @@ Realisations: the forces Q at the harmonics and U at the FFT grid are computed o
 realisation is a new set of phases phi_k, and (2) is one matrix product per FFT bin for all
 realisations together.
 
+The forces. Q(Omega_m) from the rail receptances of one table, as the spectral model's
+(``_rail_receptance_table``), cut where an undamped track-ground wave meets the moving-load
+lines (w_R jumps there, :mod:`railvib.prediction.undamped_crossings`): the waves are those
+found at the coarse frequencies below and by the same search beyond them, wherever their
+crossings can meet the lines of the harmonics. Interpolated across the jumps, the slab's
+63 Hz band at 60 m/s (mean of 40 realisations, one seed) moved by up to 0.22 dB with where
+the table's rows fell; cut, by 0.016 dB at most (tests/test_passby.py).
+
 The ground U at the FFT grid. U is needed at every pair (f_j, i d_beta) - millions of pairs.
 It is computed exactly (one ground evaluation per |beta*|, as in the spectral model) at
 coarse frequencies F_c and on nodes in |beta*| at each, and interpolated:
@@ -128,11 +136,12 @@ from ..cores import available_cores, one_blas_thread
 from ..ground import table_cache as ground_table_cache
 from ..third_octave_bands import BandsLike, ThirdOctaveBands, as_bands, decibels
 from ..track.track_ground import ConvergenceWarning
+from .. import progress
+from . import track_waves, undamped_crossings
 from .spectra import (DECAY, FORCE_POINTS_PER_DECADE, FREQUENCIES_PER_BAND, GROUND_TOLERANCE, QUADRATURE_POINTS,
-                      _checked_case, _graded_edges, _ground_displacement, _interpolated, _lagrange_stencils,
-                      _observation_frequencies, _positive_integer, _rail_receptance_table, _Settings,
-                      _slowest_wave_speed)
-from . import track_waves
+                      _checked_case, _graded_edges, _ground_displacement, _in_threads, _interpolated,
+                      _lagrange_stencils, _observation_frequencies, _positive_integer, _rail_receptance_table,
+                      _Settings, _slowest_wave_speed)
 
 #: Node spacings per half-width of a track-ground wave beyond which the records do not follow
 #: it: the area under a Lorentzian |U|^2 peak from its 4-point interpolation on nodes h apart
@@ -552,11 +561,7 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
         nodes = node_sets[k]
         U, transfer = _ground_displacement(tg, np.concatenate([nodes, [TWO_PI * coarse[k] / c]]), y, coarse[k],
                                            GROUND_TOLERANCE, with_transfer=True)
-        # the track-ground waves narrower than these nodes resolve (the slab's near 84-88 Hz):
-        # nodes more than UNRESOLVED half-widths apart
-        narrow = [wave for wave in track_waves.waves_at(tg, coarse[k], nodes, transfer[:-1])
-                  if wave.spacing > UNRESOLVED * wave.width]
-        return U, narrow
+        return U, tuple(track_waves.waves_at(tg, coarse[k], nodes, transfer[:-1]))
 
     if threads > 1:
         with ThreadPoolExecutor(max_workers=threads) as pool:
@@ -564,7 +569,10 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
     else:
         evaluated = [evaluate(k) for k in range(coarse.size)]
     grounds = [U for U, _ in evaluated]
-    _warn_unresolved_waves([(coarse[k], wave) for k, (_, narrow) in enumerate(evaluated) for wave in narrow], bands)
+    # the track-ground waves narrower than these nodes resolve (the slab's near 84-88 Hz):
+    # nodes more than UNRESOLVED half-widths apart
+    _warn_unresolved_waves([(coarse[k], wave) for k, (_, waves) in enumerate(evaluated) for wave in waves
+                            if wave.spacing > UNRESOLVED * wave.width], bands)
     timing["ground"] = clock.perf_counter() - t1
     timing["ground_evaluations"] = int(sum(s.size + 1 for s in node_sets))
 
@@ -587,14 +595,28 @@ def passby(model, speed, distances, roughness, *, realisations: int = 1, seed=No
     amplitude = np.zeros(m.size)
     amplitude[live] = np.sqrt(roughness.two_sided_psd(n_m[live]) * df / c)     # |b_m| = sqrt(P_z dn)
     live &= amplitude > 0
-    t1 = clock.perf_counter()
     omega = TWO_PI * m[live] * df
-    table_frequency, table, _ = _rail_receptance_table(model, omega, c, settings)
+    # where an undamped track-ground wave meets the moving-load lines w_R jumps in Omega: the
+    # waves at the coarse frequencies and beyond them, wherever their crossings can meet the
+    # lines of these harmonics (railvib.prediction.undamped_crossings), as the prediction does
+    t1 = clock.perf_counter()
+    with progress.task("undamped waves", unit="frequencies") as shown:
+        def run(work, frequencies):
+            shown.update(shown.done, (shown.total or 0) + len(frequencies))
+            return _in_threads(lambda i: work(frequencies[i]), len(frequencies), threads, shown)
+        observed = [undamped_crossings.WaveObservation(float(fc), waves) for fc, (_, waves) in zip(coarse, evaluated)]
+        waves = undamped_crossings.searched_waves(tg, c, slow, observed, (np.abs(omega).min() / TWO_PI,
+                                                                          np.abs(omega).max() / TWO_PI),
+                                                  QUADRATURE_POINTS, GROUND_TOLERANCE, run)
+    crossings = undamped_crossings.crossing_excitations(waves, c)
+    timing["wave_search"] = clock.perf_counter() - t1
+    t1 = clock.perf_counter()
+    table_frequency, table, breaks = _rail_receptance_table(model, omega, c, settings, crossings)
     timing["rail_receptances"] = clock.perf_counter() - t1
     t1 = clock.perf_counter()
     forces = np.zeros((m.size, positions.size), dtype=complex)
     with one_blas_thread():   # the wheel-rail solves of a long train go through numpy's LAPACK
-        forces[live] = model.reduced_forces(omega, c, table_frequency, table)  # Q_l(Omega_m)
+        forces[live] = model.reduced_forces(omega, c, table_frequency, table, breaks)  # Q_l(Omega_m)
     timing["forces"] = clock.perf_counter() - t1
     ground_table_cache.save()
 
