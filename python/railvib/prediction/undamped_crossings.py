@@ -52,6 +52,7 @@ from typing import Optional
 import numpy as np
 
 from ..conventions import TWO_PI
+from ..ground.layered_ground import LayeredGround
 from ..ground.under_track import TABLE_RANGE
 from . import track_waves
 
@@ -256,12 +257,13 @@ def searched_waves(track_ground, speed: float, slow: float, observations, excita
     the midpoints of every interval that brackets a crossing (:func:`crossing_brackets`)
     until it is narrower than SMALLEST_INTERVAL (in ln f).
 
-    ``track_ground``: the :class:`railvib.TrackGround` (on a LayeredGround); ``speed`` c
-    [m/s]; ``slow`` the ground's slowest wave speed [m/s]; ``excitation`` (F_lo, F_hi) [Hz]:
-    the |Omega| the rail-receptance table serves. At a searched frequency f, T_G is evaluated
-    (``ground_transfer`` at ``tolerance``) on nodes 2 pi f / (slow ``points``) apart (the
-    beta* rule's inner spacing) across :func:`search_window`, widened by MATCH and two
-    spacings so that a wave there is recognised from either neighbour, and its waves found
+    ``track_ground``: the :class:`railvib.TrackGround` (on a Winkler bed, passive, nothing is
+    searched); ``speed`` c [m/s]; ``slow`` the ground's slowest wave speed [m/s];
+    ``excitation`` (F_lo, F_hi) [Hz]: the |Omega| the rail-receptance table serves. At a
+    searched frequency f, T_G is evaluated (``ground_transfer`` at ``tolerance``) on nodes
+    2 pi f / (slow ``points``) apart (the beta* rule's inner spacing) across
+    :func:`search_window`, widened by MATCH and two spacings so that a wave there is
+    recognised from either neighbour, and its waves found
     (:func:`railvib.prediction.track_waves.waves_at`). ``run(work, frequencies)`` ->
     [work(f) for f in frequencies] (sequential by default; the caller's threads)."""
     run = run or (lambda work, frequencies: [work(f) for f in frequencies])
@@ -280,8 +282,8 @@ def searched_waves(track_ground, speed: float, slow: float, observations, excita
         return WaveObservation(float(frequency), tuple(track_waves.waves_at(track_ground, frequency, nodes, transfer)))
 
     merged = list(observations)
-    if not merged:
-        return merged
+    if not merged or not isinstance(track_ground.ground, LayeredGround):
+        return merged   # a Winkler bed, k_G = k + i omega c with c >= 0, is passive everywhere
     frequencies = search_frequencies((merged[0].frequency, merged[-1].frequency), speed, slow, half_width, excitation)
     merged = sorted(merged + run(observe, frequencies), key=lambda o: o.frequency)
     while True:
