@@ -182,7 +182,7 @@ void register_vehicle(py::module_& m) {
           railvib::vehicle::ObservationWorkspace work;
           for (std::size_t i = 0; i < n; ++i) {
             if (!std::isfinite(beta[i])) throw std::invalid_argument("wavenumber must be finite");
-            railvib::vehicle::observation_forces(k.train, k.rail, coarser ? &*coarser : nullptr, w, beta, i, speed,
+            railvib::vehicle::observation_forces(k.train, k.rail, coarser ? &*coarser : nullptr, w, beta, i,
                                                  q_out + i * M, coarser ? qc_out + i * M : nullptr, work);
           }
         }

@@ -170,7 +170,7 @@ TEST(observation_forces_solve_the_transposed_system_for_both_tables) {
   const Real omega = 2 * pi * 17.0, beta = 0.41, c = 50.0;
   Complex Q[3], Qc[3];
   ObservationWorkspace work;
-  observation_forces(train, rail, &coarser, &omega, &beta, 0, c, Q, Qc, work);
+  observation_forces(train, rail, &coarser, &omega, &beta, 0, Q, Qc, work);
   for (const auto& [table_of, forces] : {std::pair{&rail, Q}, std::pair{&coarser, Qc}}) {
     Eigen::Matrix3cd C;
     Eigen::Vector3cd e, star;
@@ -183,6 +183,6 @@ TEST(observation_forces_solve_the_transposed_system_for_both_tables) {
   CHECK(std::abs(Q[0] - Qc[0]) > 1e-3 * std::abs(Q[0]));  // the two tables did differ
   // without the coarser table: the same first forces
   Complex again[3];
-  observation_forces(train, rail, nullptr, &omega, &beta, 0, c, again, nullptr, work);
+  observation_forces(train, rail, nullptr, &omega, &beta, 0, again, nullptr, work);
   for (int l = 0; l < 3; ++l) CHECK(again[l] == Q[l]);
 }

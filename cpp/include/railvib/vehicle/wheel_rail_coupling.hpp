@@ -103,13 +103,12 @@ inline std::size_t interpolation_weights(const std::vector<Real>& grid, Real x, 
   return interpolation_weights(grid, {}, x, weight, count);
 }
 
-/// @brief C = Sigma_T + Sigma_R + diag(1/k_H) (M x M) and e (M) at node i of omega [rad/s]
-/// (finite, non-zero), speed c > 0 [m/s].
-/// The rail receptances are interpolated once per distinct distance (into `scratch`, which
-/// the caller may keep between nodes), then spread over the M x M pairs.
-template <class Matrix, class Vector>
-void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t i, Real speed,
-                     Matrix&& C, Vector&& e, std::vector<Complex>* scratch = nullptr) {
+/// @brief C = Sigma_T + Sigma_R + diag(1/k_H) (M x M) at node i of omega [rad/s] (finite,
+/// non-zero). The rail receptances are interpolated once per distinct distance (into
+/// `scratch`, which the caller may keep between nodes), then spread over the M x M pairs.
+template <class Matrix>
+void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t i, Matrix&& C,
+                     std::vector<Complex>* scratch = nullptr) {
   const std::size_t M = train.axles();
   if (!(std::isfinite(omega[i]) && omega[i] != 0.0))
     throw std::invalid_argument("excitation frequencies must be finite and non-zero");
@@ -134,10 +133,15 @@ void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real
     for (std::size_t l = 0; l < b.size; ++l)
       for (std::size_t k = 0; k < b.size; ++k) C(b.start + l, b.start + k) += block[l * b.size + k];
   }
-  for (std::size_t l = 0; l < M; ++l) {
-    C(l, l) += train.contact_compliance[l];
-    e(l) = std::polar(1.0, -omega[i] * train.positions[l] / speed);
-  }
+  for (std::size_t l = 0; l < M; ++l) C(l, l) += train.contact_compliance[l];
+}
+
+/// @brief The same C, and e_l = exp(-i Omega a_l / c) (M) with it, speed c > 0 [m/s].
+template <class Matrix, class Vector>
+void coupling_matrix(const TrainLayout& train, const RailTable& rail, const Real* omega, std::size_t i, Real speed,
+                     Matrix&& C, Vector&& e, std::vector<Complex>* scratch = nullptr) {
+  coupling_matrix(train, rail, omega, i, C, scratch);
+  for (std::size_t l = 0; l < train.axles(); ++l) e(l) = std::polar(1.0, -omega[i] * train.positions[l] / speed);
 }
 
 /// @brief The reduced forces Q = -e o C^-1 conj(e) (M) at node i: C and e assembled by
@@ -156,7 +160,7 @@ inline void reduced_forces(const TrainLayout& train, const RailTable& rail, cons
 
 /// @brief What observation_forces keeps between nodes (no allocation per node).
 struct ObservationWorkspace {
-  std::vector<Complex> A, observed, x, e, scratch;
+  std::vector<Complex> A, observed, x, scratch;
 };
 
 /// @brief The observation forces Q~ = -conj(e*) o C^-T e* (M values into Q) at node i, with
@@ -170,21 +174,19 @@ struct ObservationWorkspace {
 /// from Python; a long train's 40 x 40 and larger are solved faster by LAPACK's blocked
 /// kernels (the caller batches them there).
 inline void observation_forces(const TrainLayout& train, const RailTable& rail, const RailTable* coarser,
-                               const Real* omega, const Real* beta, std::size_t i, Real speed, Complex* Q,
+                               const Real* omega, const Real* beta, std::size_t i, Complex* Q,
                                Complex* Q_coarser, ObservationWorkspace& w) {
   using ColMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
   const std::size_t M = train.axles();
   const int N = static_cast<int>(M);
   w.A.resize(M * M);
-  w.e.resize(M);
   // e* (cos and sin of -beta* a_l: numpy's exp(-1j x) to the bit)
   w.observed.resize(M);
   for (std::size_t l = 0; l < M; ++l) w.observed[l] = std::polar(1.0, -beta[i] * train.positions[l]);
   const RailTable* tables[2] = {&rail, coarser};
   Complex* out[2] = {Q, Q_coarser};
   for (int t = 0; t < (coarser ? 2 : 1); ++t) {
-    coupling_matrix(train, *tables[t], omega, i, speed, Eigen::Map<ColMajor>(w.A.data(), N, N),
-                    Eigen::Map<Eigen::VectorXcd>(w.e.data(), N), &w.scratch);
+    coupling_matrix(train, *tables[t], omega, i, Eigen::Map<ColMajor>(w.A.data(), N, N), &w.scratch);
     w.x = w.observed;
     railvib::detail::solve_in_place(w.A.data(), w.x.data(), N, 1);
     for (std::size_t l = 0; l < M; ++l) out[t][l] = -std::conj(w.observed[l]) * w.x[l];
