@@ -119,6 +119,80 @@ def test_critical_speed_is_remembered_by_the_parameters(lighter):
             rv.critical_speed(lighter, max_frequency=5.0)
 
 
+@pytest.fixture
+def fresh_memory(tmp_path, monkeypatch):
+    """An empty in-process memo and a cache folder of this test's own: (folder, memo)."""
+    import importlib
+    from collections import OrderedDict
+    module = importlib.import_module("railvib.track.critical_speed")   # the package exports the function
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(module, "_FOUND", OrderedDict())
+    return tmp_path, module
+
+
+def _no_search(*args):
+    raise AssertionError("searched again: the stored result was not used")
+
+
+def test_critical_speed_is_kept_on_disk_for_other_processes(fresh_memory, monkeypatch):
+    """A search's result is saved in the cache folder; a process that has not searched (here:
+    this one with its memo cleared and the search disabled; and a second process) reads the
+    same numbers bit for bit, the original search's elapsed time included (recomputing would
+    give another), and its refusals too."""
+    import subprocess
+    import sys
+    from collections import OrderedDict
+    folder, module = fresh_memory
+    first = rv.critical_speed(track_ground("sheng2004_lighter"))
+    with pytest.raises(ValueError, match="max_frequency") as refused:
+        rv.critical_speed(track_ground("sheng2004_lighter"), max_frequency=5.0)
+    assert len(list(folder.glob("critical-speed-*.json"))) == 2
+    monkeypatch.setattr(module, "_FOUND", OrderedDict())
+    monkeypatch.setattr(module, "_search", _no_search)
+    again = rv.critical_speed(track_ground("sheng2004_lighter"))
+    assert again == first and again.elapsed == first.elapsed
+    assert [float(v).hex() for v in dataclasses.astuple(again)[:3]] == [v.hex() for v in (
+        first.speed, first.frequency, first.wavenumber)]
+    with pytest.raises(ValueError) as repeated:
+        rv.critical_speed(track_ground("sheng2004_lighter"), max_frequency=5.0)
+    assert str(repeated.value) == str(refused.value)
+    child = ("import dataclasses, importlib, json, railvib as rv\n"
+             "module = importlib.import_module('railvib.track.critical_speed')\n"
+             "module._search = None  # a search would fail: the result must come from the file\n"
+             "found = rv.critical_speed(rv.TrackGround(rv.presets.track('sheng2004_lighter'),"
+             " rv.presets.ground('sheng2004')))\n"
+             "print(json.dumps({k: float(v).hex() for k, v in dataclasses.asdict(found).items()}))")
+    done = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, check=True,
+                          env={**__import__("os").environ, "RAILVIB_CACHE_DIR": str(folder)})
+    import json
+    assert json.loads(done.stdout) == {k: float(v).hex() for k, v in dataclasses.asdict(first).items()}
+
+
+def test_a_corrupt_critical_speed_file_is_recomputed_and_replaced(fresh_memory, monkeypatch):
+    from collections import OrderedDict
+    folder, module = fresh_memory
+    first = rv.critical_speed(track_ground("sheng2004_heavier"))
+    (path,) = folder.glob("critical-speed-*.json")
+    text = path.read_text(encoding="utf-8")
+    for damaged in (text[: len(text) // 2], text.replace('"speed"', '"sped"'), text.replace("true", '"yes"')):
+        path.write_text(damaged, encoding="utf-8")
+        monkeypatch.setattr(module, "_FOUND", OrderedDict())
+        with pytest.warns(RuntimeWarning, match="ignoring the critical-speed cache file"):
+            recomputed = rv.critical_speed(track_ground("sheng2004_heavier"))
+        assert recomputed == first and recomputed.elapsed != first.elapsed   # searched again
+        assert path.read_text(encoding="utf-8") != damaged                    # and replaced
+
+
+def test_critical_speed_files_are_by_parameters_and_off_with_the_cache(fresh_memory, monkeypatch):
+    folder, module = fresh_memory
+    rv.critical_speed(track_ground("sheng2004_heavier"))
+    rv.critical_speed(track_ground("sheng2004_heavier"), max_frequency=150.0)
+    assert len(list(folder.glob("critical-speed-*.json"))) == 2
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", "off")
+    rv.critical_speed(track_ground("sheng2004_heavier"), max_frequency=120.0)
+    assert len(list(folder.glob("critical-speed-*.json"))) == 2
+
+
 def test_brute_force_peak_light(lighter):
     """The maximum rail deflection under a moving constant load peaks at the critical speed,
     within 10 % (damping, eta = 0.1 in the ground and up to 1 in the ballast, shifts and broadens

@@ -6,7 +6,8 @@ not) is read with ``ast`` and resolved to the module it names. Three
 rules follow from the layout:
 
 1. Layers, lowest first: the foundations (the compiled engine ``_core``, conventions, argument
-   checks, piecewise integrals, one-third-octave bands, the version), then the ground, the
+   checks, the cores, the cache folder, piecewise integrals, one-third-octave bands, the
+   version), then the ground, the
    roughness and the assessment (weightings, metrics, criteria), the track, the prediction,
    the vehicles and the coupled train model, the presets, the scenario files, and the
    application (command line, results, plots, paper figures). A module imports only from its
@@ -28,8 +29,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "python" / "railvib"
 
 #: Layer of each top-level part of the package, lowest first.
 LAYERS = {
-    "_core": 0, "conventions": 0, "checks": 0, "cores": 0, "piecewise": 0, "progress": 0, "third_octave_bands": 0,
-    "version": 0,
+    "_core": 0, "conventions": 0, "checks": 0, "cores": 0, "disk_cache": 0, "piecewise": 0, "progress": 0,
+    "third_octave_bands": 0, "version": 0,
     "ground": 1, "roughness": 1, "assessment": 1,
     "track": 2,
     "prediction": 3,

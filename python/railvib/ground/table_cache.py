@@ -12,10 +12,11 @@ parameters), the half-width, the tolerance, the grid ratios and range, the block
 railvib version and a hash of the compiled engine (a rebuilt engine starts afresh). A file
 that does not match its key, or cannot be read, is ignored with a warning and replaced.
 
-Where: ``$RAILVIB_CACHE_DIR``, else ``$XDG_CACHE_HOME/railvib``, else ``~/.cache/railvib``;
-``RAILVIB_CACHE_DIR=off`` (or empty) disables the cache. Saving happens after each prediction
-and at exit, only if nodes were added; files are written to a temporary name and renamed, so
-concurrent runs never read half a file (the last writer's file wins; it holds what it read).
+Where: the cache folder of :mod:`railvib.disk_cache` (``$RAILVIB_CACHE_DIR``, else
+``~/.cache/railvib``; ``RAILVIB_CACHE_DIR=off`` disables it). Saving happens after each
+prediction and at exit, only if nodes were added; a file is written under a temporary name and
+renamed, so concurrent runs never read half a file (the last writer's file wins; it holds what
+it read).
 """
 
 from __future__ import annotations
@@ -23,8 +24,6 @@ from __future__ import annotations
 import atexit
 import functools
 import hashlib
-import os
-import tempfile
 import warnings
 from pathlib import Path
 from typing import Optional
@@ -32,6 +31,8 @@ from typing import Optional
 import numpy as np
 
 from .. import _core
+from .. import disk_cache
+from ..disk_cache import directory
 from ..version import __version__
 
 #: What the files hold: the centreline displacement H = 1/k_G at the (slowness, omega)
@@ -41,15 +42,6 @@ FORMAT = "H-slowness-blocks-1"
 #: oldest is saved and let go beyond MAX_TABLES (as railvib.ground.under_track keeps 8 in memory).
 _TABLES: dict = {}
 MAX_TABLES = 8
-
-
-def directory() -> Optional[Path]:
-    """The cache folder, or None if disabled (``RAILVIB_CACHE_DIR=off`` or empty)."""
-    value = os.environ.get("RAILVIB_CACHE_DIR")
-    if value is not None:
-        return None if value.strip().lower() in ("", "off", "0", "none") else Path(value).expanduser()
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "railvib"
 
 
 @functools.lru_cache(maxsize=1)
@@ -67,7 +59,7 @@ def key(ground, half_width: float, tolerance: float, slowness_ratio: float, omeg
     parts = (repr(ground), repr(float(half_width)), repr(float(tolerance)), repr(float(slowness_ratio)),
              repr(float(omega_ratio)), repr(sorted((k, float(v)) for k, v in grid_range.items())),
              repr(_core.TabulatedGroundUnderTrack.block_size), FORMAT, __version__, _engine_fingerprint())
-    return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
+    return disk_cache.key(*parts)
 
 
 def _path(name: str) -> Optional[Path]:
@@ -126,22 +118,11 @@ def save(name: Optional[str] = None) -> None:
         if path is None or nodes == saved:
             continue
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
             if path.is_file():  # keep what another run added meanwhile
                 _read(table, table_name, path)
             index, values = table.built_blocks()
-            # A name unique to this writer (not just this process: the threads of one process,
-            # or processes of the same id on other hosts sharing the folder, save too), in the
-            # same folder so that os.replace is an atomic rename.
-            handle, temporary = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp.npz", dir=path.parent)
-            try:
-                with os.fdopen(handle, "wb") as stream:
-                    np.savez(stream, key=np.array(table_name), blocks=np.array(table.block_count), index=index,
-                             values=values)
-                os.replace(temporary, path)
-            except BaseException:
-                Path(temporary).unlink(missing_ok=True)
-                raise
+            disk_cache.write_atomically(path, lambda stream: np.savez(
+                stream, key=np.array(table_name), blocks=np.array(table.block_count), index=index, values=values))
             entry[1] = table.nodes_built
         except OSError as error:
             warnings.warn(f"railvib: could not save the k_G cache {path} ({error})", RuntimeWarning, stacklevel=2)

@@ -26,8 +26,11 @@ The method is in docs/model.md, section 12. In short:
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
 import time
+import warnings
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Optional, TYPE_CHECKING
@@ -35,10 +38,12 @@ from typing import Optional, TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import disk_cache
 from ..checks import finite_array, finite_number
 from ..conventions import angular_frequency
 from ..ground.dispersion import dispersion_curves as ground_dispersion_curves
 from ..ground.layered_ground import LayeredGround
+from ..version import __version__, build_fingerprint
 
 if TYPE_CHECKING:  # annotations only: track_ground imports this module lazily
     from .track_ground import TrackGround
@@ -578,14 +583,19 @@ def critical_speed(track_ground: "TrackGround", *, max_frequency: float = 200.0)
     """The critical speed of ``track_ground`` (a :class:`railvib.TrackGround` on a layered ground).
 
     The lowest phase velocity of the lowest free-wave branch of the undamped system (see
-    :class:`CriticalSpeed`), searched up to max_frequency [Hz]; remembered in the process by the
-    track's and ground's parameters.
+    :class:`CriticalSpeed`), searched up to max_frequency [Hz]; remembered by the track's and
+    ground's parameters, in the process and in railvib's cache folder (:mod:`railvib.disk_cache`),
+    where the next run, or another worker of a study, finds it.
     ValueError if the ground has no layer, or if the lowest branch's trapped segment does not end
     below max_frequency (the frequency range cannot bracket it).
     """
     track_ground = _check_track_ground(track_ground)
     f_max = finite_number("max_frequency [Hz]", max_frequency, minimum=0.0, minimum_inclusive=False)
     key = (track_ground.track.as_stack(), track_ground.ground, f_max)
+    if key not in _FOUND:
+        stored = _stored(key)
+        if stored is not None:
+            _remember(key, stored)
     if key in _FOUND:
         _FOUND.move_to_end(key)
         found = _FOUND[key]
@@ -596,8 +606,10 @@ def critical_speed(track_ground: "TrackGround", *, max_frequency: float = 200.0)
         found = _search(track_ground, f_max)
     except ValueError as problem:   # no critical speed: remembered too (an interrupt is not)
         _remember(key, str(problem))
+        _store(key, str(problem))
         raise
     _remember(key, found)
+    _store(key, found)
     return found
 
 
@@ -605,6 +617,75 @@ def _remember(key, found) -> None:
     _FOUND[key] = found
     while len(_FOUND) > _FOUND_LIMIT:
         _FOUND.popitem(last=False)
+
+
+# ----------------------------------------------------------------------------------------------
+# critical speeds kept on disk between runs
+# ----------------------------------------------------------------------------------------------
+#: What the files ``<cache>/critical-speed-<key>.json`` hold: a CriticalSpeed's fields, or the
+#: refusal's message. JSON writes a float as its shortest exact repr, so a stored speed reads
+#: back bit for bit.
+_FORMAT = "critical-speed-1"
+
+
+def _file(key) -> Optional[tuple]:
+    """(path, name) of the file of ``key`` = (stack, ground, max_frequency), or None (no cache).
+    The name hashes the parameters' exact reprs (every float to its last bit), the installed
+    code (railvib.version.build_fingerprint: these modules and the engine) and numpy's version,
+    all that the search's result depends on."""
+    folder = disk_cache.directory()
+    if folder is None:
+        return None
+    stack, ground, f_max = key
+    name = disk_cache.key(_FORMAT, repr(stack), repr(ground), repr(float(f_max)), __version__,
+                          build_fingerprint(), np.__version__)
+    return folder / f"critical-speed-{name}.json", name
+
+
+def _stored(key):
+    """The stored CriticalSpeed or refusal message of ``key``, or None. A file that cannot be read
+    or is not this key's is ignored with a warning (and replaced by the search's result)."""
+    where = _file(key)
+    if where is None or not where[0].is_file():
+        return None
+    path, name = where
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+        if record.get("key") != name or record.get("format") != _FORMAT:
+            raise ValueError("the file's key does not match")
+        if "refused" in record:
+            if not isinstance(record["refused"], str):
+                raise ValueError("the refusal is not a message")
+            return record["refused"]
+        fields = record["found"]
+        kinds = {f.name: (bool if f.name == "at_branch_end" else float) for f in dataclasses.fields(CriticalSpeed)}
+        if set(fields) != set(kinds) or any(type(fields[n]) is not kinds[n] for n in kinds):
+            raise ValueError("the fields are not a CriticalSpeed's")
+        return CriticalSpeed(**fields)
+    except Exception as error:  # a corrupt or foreign file must never stop a prediction
+        warnings.warn(f"railvib: ignoring the critical-speed cache file {path} ({error}); it will be rewritten",
+                      RuntimeWarning, stacklevel=3)
+        return None
+
+
+def _store(key, found) -> None:
+    """Save a search's result (a CriticalSpeed or a refusal message). Never raises: a cache that
+    cannot be written costs time, not results."""
+    where = _file(key)
+    if where is None:
+        return
+    path, name = where
+    record = {"key": name, "format": _FORMAT}
+    if isinstance(found, str):
+        record["refused"] = found
+    else:
+        record["found"] = dataclasses.asdict(found)
+    text = json.dumps(record, indent=1).encode()
+    try:
+        disk_cache.write_atomically(path, lambda stream: stream.write(text))
+    except OSError as error:
+        warnings.warn(f"railvib: could not save the critical-speed cache {path} ({error})", RuntimeWarning,
+                      stacklevel=3)
 
 
 def _search(track_ground: "TrackGround", f_max: float) -> CriticalSpeed:
