@@ -1,10 +1,11 @@
 // Bindings of the integrals across the track width and of the grounds under a track: thin,
 // keyword arguments, GIL released around the C++ work (interruptible), numpy arrays in and out. Their base
 // class GroundUnderTrack is bound in bind_track.cpp, so register_track() runs first.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
-
+#include <utility>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -27,6 +28,100 @@ namespace {
 using railvib::bindings::length_of;
 using railvib::bindings::pairwise;
 using railvib::bindings::RealArray;
+
+template <class T>
+using Array = py::array_t<T, py::array::c_style | py::array::forcecast>;
+
+// Kappa-tables as flat arrays (numpy in, numpy out): per table its row, panel count, scaled
+// flag, evaluations and scalars (omega, tolerance, dense_end, relative_error, tail_error,
+// tail_constant real and imaginary); all tables' edges (panels + 1 each), coefficients
+// (panels x (degree + 1)) and error bounds (panels) one after the other.
+using KappaTables = std::vector<std::pair<std::size_t, ComplianceTable::Content>>;
+constexpr py::ssize_t kappa_table_scalars = 7;
+
+py::dict kappa_tables_to_arrays(const KappaTables& tables) {
+  const auto n = static_cast<py::ssize_t>(tables.size());
+  py::ssize_t panels = 0;
+  for (const auto& t : tables) panels += static_cast<py::ssize_t>(t.second.coefficients.size());
+  Array<std::int64_t> rows(n), counts(n), evaluations(n);
+  Array<bool> scaled(n);
+  Array<Real> scalars({n, kappa_table_scalars}), edges(panels + n), errors(panels);
+  Array<Complex> coefficients({panels, static_cast<py::ssize_t>(ComplianceTable::degree + 1)});
+  Real* e = edges.mutable_data();
+  Real* r = errors.mutable_data();
+  Complex* c = coefficients.mutable_data();
+  for (py::ssize_t q = 0; q < n; ++q) {
+    const auto& [row, t] = tables[static_cast<std::size_t>(q)];
+    rows.mutable_data()[q] = static_cast<std::int64_t>(row);
+    counts.mutable_data()[q] = static_cast<std::int64_t>(t.coefficients.size());
+    evaluations.mutable_data()[q] = static_cast<std::int64_t>(t.evaluations);
+    scaled.mutable_data()[q] = t.scaled;
+    const Real values[kappa_table_scalars] = {t.omega, t.tolerance, t.dense_end, t.relative_error, t.tail_error,
+                                              t.tail_constant.real(), t.tail_constant.imag()};
+    std::copy(values, values + kappa_table_scalars, scalars.mutable_data() + q * kappa_table_scalars);
+    e = std::copy(t.edges.begin(), t.edges.end(), e);
+    r = std::copy(t.error.begin(), t.error.end(), r);
+    for (const auto& panel : t.coefficients) c = std::copy(panel.begin(), panel.end(), c);
+  }
+  py::dict out;
+  out["rows"] = rows;
+  out["panels"] = counts;
+  out["scaled"] = scaled;
+  out["evaluations"] = evaluations;
+  out["scalars"] = scalars;
+  out["edges"] = edges;
+  out["coefficients"] = coefficients;
+  out["errors"] = errors;
+  return out;
+}
+
+KappaTables kappa_tables_from_arrays(const Array<std::int64_t>& rows, const Array<std::int64_t>& panels,
+                                     const Array<bool>& scaled, const Array<std::int64_t>& evaluations,
+                                     const Array<Real>& scalars, const Array<Real>& edges,
+                                     const Array<Complex>& coefficients, const Array<Real>& errors) {
+  const py::ssize_t n = rows.ndim() == 1 ? rows.shape(0) : -1;
+  constexpr py::ssize_t width = ComplianceTable::degree + 1;
+  bool valid = n >= 0 && panels.ndim() == 1 && panels.shape(0) == n && scaled.ndim() == 1 && scaled.shape(0) == n &&
+               evaluations.ndim() == 1 && evaluations.shape(0) == n && scalars.ndim() == 2 &&
+               scalars.shape(0) == n && scalars.shape(1) == kappa_table_scalars && edges.ndim() == 1 &&
+               coefficients.ndim() == 2 && coefficients.shape(1) == width && errors.ndim() == 1 &&
+               errors.shape(0) == coefficients.shape(0);
+  py::ssize_t total = 0;
+  for (py::ssize_t q = 0; valid && q < n; ++q) {
+    valid = rows.data()[q] >= 0 && panels.data()[q] > 0 && evaluations.data()[q] >= 0;
+    total += valid ? panels.data()[q] : 0;
+  }
+  if (!valid || total != coefficients.shape(0) || edges.shape(0) != total + n)
+    throw std::invalid_argument("load_kappa_tables needs the arrays of kappa_tables(), of consistent sizes");
+  KappaTables out(static_cast<std::size_t>(n));
+  const Real* e = edges.data();
+  const Real* r = errors.data();
+  const Complex* c = coefficients.data();
+  for (py::ssize_t q = 0; q < n; ++q) {
+    auto& [row, t] = out[static_cast<std::size_t>(q)];
+    const auto count = static_cast<std::size_t>(panels.data()[q]);
+    const Real* s = scalars.data() + q * kappa_table_scalars;
+    row = static_cast<std::size_t>(rows.data()[q]);
+    t.omega = s[0];
+    t.tolerance = s[1];
+    t.dense_end = s[2];
+    t.relative_error = s[3];
+    t.tail_error = s[4];
+    t.tail_constant = Complex(s[5], s[6]);
+    t.scaled = scaled.data()[q];
+    t.evaluations = static_cast<std::size_t>(evaluations.data()[q]);
+    t.edges.assign(e, e + count + 1);
+    t.error.assign(r, r + count);
+    t.coefficients.resize(count);
+    for (auto& panel : t.coefficients) {
+      std::copy(c, c + width, panel.begin());
+      c += width;
+    }
+    e += count + 1;
+    r += count;
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -90,6 +185,23 @@ void register_strip_load(py::module_& m) {
             g.load_blocks(i.data(), i.size(), values.data());
           },
           py::arg("index"), py::arg("values"), "blocks saved by built_blocks() (same ground, width, tolerance, grids)")
+      .def(
+          "kappa_tables", [](const TabulatedGroundUnderTrack& g) { return kappa_tables_to_arrays(g.kappa_tables()); },
+          "the kappa-tables of the rows with blocks still to build, for saving: a dict of arrays (rows, panels, "
+          "scaled, evaluations, scalars, edges, coefficients, errors)")
+      .def(
+          "load_kappa_tables",
+          [](TabulatedGroundUnderTrack& g, const Array<std::int64_t>& rows, const Array<std::int64_t>& panels,
+             const Array<bool>& scaled, const Array<std::int64_t>& evaluations, const Array<Real>& scalars,
+             const Array<Real>& edges, const Array<Complex>& coefficients, const Array<Real>& errors) {
+            KappaTables tables =
+                kappa_tables_from_arrays(rows, panels, scaled, evaluations, scalars, edges, coefficients, errors);
+            py::gil_scoped_release release;
+            g.load_kappa_tables(std::move(tables));
+          },
+          py::arg("rows"), py::arg("panels"), py::arg("scaled"), py::arg("evaluations"), py::arg("scalars"),
+          py::arg("edges"), py::arg("coefficients"), py::arg("errors"),
+          "kappa-tables saved by kappa_tables() (same ground, width, tolerance, grids), for the rows that have none")
       .def(
           "interpolation_error",
           [](const TabulatedGroundUnderTrack& g, Real omega_low, Real omega_high, std::size_t probes) {

@@ -68,6 +68,59 @@ def test_a_corrupt_file_is_ignored_with_a_warning_and_replaced(folder):
     assert _fresh_table(ground, 1.07).nodes_built == table.nodes_built
 
 
+def test_kappa_tables_saved_for_other_processes_give_the_same_blocks(folder):
+    """A table that loads another's nodes and extends their rows (a study's second worker) takes
+    the rows' kappa-tables from the file save_kappa_tables wrote, and builds from them the blocks
+    the first table builds, bit for bit, as does one that computes the kappa-tables again."""
+    ground = rv.presets.ground("sheng2004")
+    first = _fresh_table(ground, 1.05)
+    first.stiffness(beta=BETA, omega=OMEGA)
+    cache.save()
+    name = under_track._table_key(ground, 1.05, 1e-5, 1.025, 1.0 + 0.1 / 12)
+    kappa_file = folder / f"kG-{name}-kappa-tables.npz"
+    assert not kappa_file.exists()                        # not saved with every prediction
+    before = cache.snapshot()
+    cache.save_kappa_tables(since=before)
+    assert not kappa_file.exists()                        # nothing gained since the snapshot
+    cache.save_kappa_tables()
+    rows = first.kappa_tables()["rows"]
+    assert kappa_file.is_file() and rows.size > 0
+    second = _fresh_table(ground, 1.05)                   # loads the nodes and the kappa-tables
+    assert np.array_equal(second.kappa_tables()["rows"], rows)
+    kappa_file.unlink()
+    third = _fresh_table(ground, 1.05)                    # loads the nodes only
+    assert third.kappa_tables()["rows"].size == 0
+    beta = BETA * 3.0                                     # the same rows, other blocks
+    expected = first.stiffness(beta=beta, omega=OMEGA)
+    assert np.array_equal(second.stiffness(beta=beta, omega=OMEGA), expected)
+    assert np.array_equal(third.stiffness(beta=beta, omega=OMEGA), expected)
+    assert second.nodes_built == third.nodes_built == first.nodes_built
+
+
+def test_a_corrupt_kappa_table_file_is_ignored_with_a_warning(folder):
+    ground = rv.presets.ground("sheng2004")
+    first = _fresh_table(ground, 1.07)
+    k = first.stiffness(beta=BETA, omega=OMEGA)
+    cache.save()
+    cache.save_kappa_tables()
+    name = under_track._table_key(ground, 1.07, 1e-5, 1.025, 1.0 + 0.1 / 12)
+    kappa_file = folder / f"kG-{name}-kappa-tables.npz"
+    with np.load(kappa_file) as data:
+        arrays = {field: data[field] for field in data.files}
+    damaged = dict(arrays, edges=arrays["edges"][:-1])  # one edge short: not the tables' arrays
+    for content in (b"not a numpy file", damaged):
+        if isinstance(content, bytes):
+            kappa_file.write_bytes(content)
+        else:
+            np.savez(kappa_file, **content)
+        with pytest.warns(RuntimeWarning, match="ignoring the kappa-table cache file"):
+            table = _fresh_table(ground, 1.07)
+        assert table.kappa_tables()["rows"].size == 0
+        assert np.array_equal(table.stiffness(beta=BETA * 3.0, omega=OMEGA),
+                              first.stiffness(beta=BETA * 3.0, omega=OMEGA))
+    assert np.array_equal(table.stiffness(beta=BETA, omega=OMEGA), k)
+
+
 def test_blocks_from_elsewhere_are_rejected_by_the_engine():
     table = _fresh_table(rv.presets.ground("sheng2004"), 1.09)
     width = table.block_size

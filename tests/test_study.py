@@ -164,6 +164,15 @@ def test_the_plan_holds_every_case_of_a_ground_until_its_table_is_built_and_lend
     assert all(entry[2] is None and entry[3] == 1 for entry in planned)
 
 
+def test_a_leader_with_followers_on_other_workers_shares_its_kappa_tables():
+    from railvib.study.runner import plan, sharing_leaders
+    cases = _cases([("g", s) for s in (20.0, 25.0, 30.0, 35.0)])
+    assert sharing_leaders(plan(cases, {"a": 1, "b": 1})) == {cases[0].digest}
+    assert sharing_leaders(plan(cases, {"a": 1})) == set()          # its followers are in its process
+    monte_carlo = _cases([(f"g{i}", 20.0) for i in range(4)])        # no followers at all
+    assert sharing_leaders(plan(monte_carlo, {"a": 1, "b": 1})) == set()
+
+
 def test_the_plan_evens_out_the_cases_per_thread():
     from railvib.study.runner import plan
     # five speeds of four cases (whole chains would put 12 cases on one worker and 8 on the other)

@@ -156,6 +156,20 @@ class TabulatedGroundUnderTrack(GroundUnderTrack):
         """(block indices (n,), values (n, block_size)) of the nodes built so far, for saving"""
     def load_blocks(self, index: ArrayLike, values: ArrayLike) -> None:
         """blocks saved by built_blocks() (same ground, width, tolerance, grids)"""
+    def kappa_tables(self) -> dict[str, NDArray[Any]]:
+        """the kappa-tables of the rows with blocks still to build, for saving: a dict of arrays (rows, panels, scaled, evaluations, scalars, edges, coefficients, errors)"""
+    def load_kappa_tables(
+        self,
+        rows: ArrayLike,
+        panels: ArrayLike,
+        scaled: ArrayLike,
+        evaluations: ArrayLike,
+        scalars: ArrayLike,
+        edges: ArrayLike,
+        coefficients: ArrayLike,
+        errors: ArrayLike,
+    ) -> None:
+        """kappa-tables saved by kappa_tables() (same ground, width, tolerance, grids), for the rows that have none"""
     def interpolation_error(self, omega_low: float, omega_high: float, probes: int) -> float:
         """largest relative error of the interpolated k_G at probe points midway between nodes"""
 

@@ -177,3 +177,46 @@ TEST(table_caller_stopped_mid_build_leaves_the_others_and_its_blocks_for_later) 
   // the others' batches cover every block, built bit for bit as on one thread.
   CHECK(table->built_blocks() == reference_table->built_blocks());
 }
+
+// A process that loaded another's nodes and extends their rows (a study's second worker) takes
+// the rows' kappa-tables from the first (kappa_tables, load_kappa_tables) instead of building
+// them: the blocks it then builds are those the first builds, bit for bit, and so are those of
+// a third table that built the kappa-tables again.
+TEST(blocks_built_on_loaded_kappa_tables_equal_those_on_computed_ones) {
+  const auto exact = table2_ground();
+  const std::vector<Request> first_requests = batches(4);
+  std::vector<Request> later = first_requests;  // the same rows, other slownesses: other blocks
+  for (Request& r : later)
+    for (Real& b : r.beta) b *= std::pow(1.05, 30.0);
+  const auto first = new_table(exact);
+  one_thread(*first, first_requests);
+  const auto [index, values] = first->built_blocks();
+  const auto kappa = first->kappa_tables();
+  CHECK(!kappa.empty());
+  const auto second = new_table(exact), third = new_table(exact);
+  for (const auto& table : {second.get(), third.get()}) table->load_blocks(index.data(), index.size(), values.data());
+  second->load_kappa_tables(kappa);
+  CHECK(second->kappa_tables().size() == kappa.size());
+  CHECK(third->kappa_tables().empty());
+  const auto expected = one_thread(*first, later);
+  CHECK(one_thread(*second, later) == expected);
+  CHECK(one_thread(*third, later) == expected);
+  CHECK(second->nodes_built() == first->nodes_built() && third->nodes_built() == first->nodes_built());
+
+  // Contents that are not the row's kappa-table are refused whole: a row out of range, another
+  // row's table, an altered table.
+  const auto fourth = new_table(exact);
+  auto bad = kappa;
+  bad.resize(1);
+  bad[0].first = fourth->frequency_nodes();
+  CHECK_THROWS(fourth->load_kappa_tables(bad));
+  bad[0].first = kappa[0].first + 1;
+  CHECK_THROWS(fourth->load_kappa_tables(bad));
+  bad[0] = kappa[0];
+  bad[0].second.edges.pop_back();
+  CHECK_THROWS(fourth->load_kappa_tables(bad));
+  bad[0] = kappa[0];
+  bad[0].second.coefficients[0][3] = Complex(std::nan(""), 0.0);
+  CHECK_THROWS(fourth->load_kappa_tables(bad));
+  CHECK(fourth->kappa_tables().empty());
+}

@@ -17,6 +17,17 @@ Where: the cache folder of :mod:`railvib.disk_cache` (``$RAILVIB_CACHE_DIR``, el
 prediction and at exit, only if nodes were added; a file is written under a temporary name and
 renamed, so concurrent runs never read half a file (the last writer's file wins; it holds what
 it read).
+
+The rows' kappa-tables. A block of nodes is built from its row's kappa-table (G at that
+frequency, ~0.4 ms on the Table 2 ground), which the table keeps while the row has blocks left
+to build. A process that loaded the nodes from the file but extends their rows (a study's
+worker running other speeds than the case that built the table) would build those kappa-tables
+again: 560 rows, 0.25 s, for a second worker of a 20-case sweep. So the case that builds a
+table for others (a study's group leader, :func:`save_kappa_tables`) also saves them, to
+``<cache>/kG-<key>-kappa-tables.npz`` (~13 kB a row, 11 MB for that sweep's 840 rows), and a
+process making the same table loads them with its nodes. A block built on a loaded kappa-table
+is the block built on a computed one, bit for bit. They are not saved after every prediction:
+most runs extend no row another process needs, and the file is several times the nodes'.
 """
 
 from __future__ import annotations
@@ -80,11 +91,37 @@ def _read(table, name: str, path: Path) -> None:
                       RuntimeWarning, stacklevel=3)
 
 
+#: What the kappa-table files hold: _core.TabulatedGroundUnderTrack.kappa_tables()'s arrays.
+KAPPA_FORMAT = "kappa-tables-1"
+_KAPPA_FIELDS = ("rows", "panels", "scaled", "evaluations", "scalars", "edges", "coefficients", "errors")
+
+
+def _kappa_path(name: str) -> Optional[Path]:
+    folder = directory()
+    return None if folder is None else folder / f"kG-{name}-kappa-tables.npz"
+
+
+def _read_kappa_tables(table, name: str, path: Path) -> None:
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if (str(data["key"]) != name or str(data["format"]) != KAPPA_FORMAT
+                    or int(data["frequency_nodes"]) != table.frequency_nodes):
+                raise ValueError("the file's key, format or table size does not match")
+            table.load_kappa_tables(**{field: data[field] for field in _KAPPA_FIELDS})
+    except Exception as error:  # as for the nodes: never stops a prediction
+        warnings.warn(f"railvib: ignoring the kappa-table cache file {path} ({error}); it will be rewritten",
+                      RuntimeWarning, stacklevel=3)
+
+
 def attach(table, name: str) -> None:
-    """Load the saved nodes of table ``name`` (if any) and register it for saving."""
+    """Load the saved nodes of table ``name`` (if any) and its rows' kappa-tables (if saved),
+    and register it for saving."""
     path = _path(name)
     if path is not None and path.is_file():
         _read(table, name, path)
+    kappa_path = _kappa_path(name)
+    if kappa_path is not None and kappa_path.is_file():
+        _read_kappa_tables(table, name, kappa_path)
     _TABLES[name] = [table, table.nodes_built]
     while len(_TABLES) > MAX_TABLES:
         oldest = next(iter(_TABLES))
@@ -126,6 +163,31 @@ def save(name: Optional[str] = None) -> None:
             entry[1] = table.nodes_built
         except OSError as error:
             warnings.warn(f"railvib: could not save the k_G cache {path} ({error})", RuntimeWarning, stacklevel=2)
+
+
+def snapshot() -> dict:
+    """The nodes each registered table holds now, by name (for :func:`save_kappa_tables`)."""
+    return {name: entry[0].nodes_built for name, entry in _TABLES.items()}
+
+
+def save_kappa_tables(since: Optional[dict] = None) -> None:
+    """Save the kappa-tables of the registered tables that gained nodes since ``since`` (a
+    :func:`snapshot`; all tables if None), for other processes that will extend their rows
+    (module text). Never raises."""
+    for table_name, (table, _) in list(_TABLES.items()):
+        path = _kappa_path(table_name)
+        if path is None or (since is not None and since.get(table_name) == table.nodes_built):
+            continue
+        arrays = table.kappa_tables()
+        if arrays["rows"].size == 0:
+            continue
+        try:
+            disk_cache.write_atomically(path, lambda stream: np.savez(
+                stream, key=np.array(table_name), format=np.array(KAPPA_FORMAT),
+                frequency_nodes=np.array(table.frequency_nodes), **arrays))
+        except OSError as error:
+            warnings.warn(f"railvib: could not save the kappa-table cache {path} ({error})", RuntimeWarning,
+                          stacklevel=2)
 
 
 atexit.register(save)

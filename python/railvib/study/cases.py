@@ -26,12 +26,15 @@ LEVELS = ("level_total", "level_quasistatic", "level_dynamic",
           "exposure_total", "exposure_quasistatic", "exposure_dynamic")
 
 
-def compute_case(inputs: dict, after=None, threads: int = 1) -> dict:
+def compute_case(inputs: dict, after=None, threads: int = 1, share_table: bool = False) -> dict:
     """The prediction of one case (its resolved inputs, :class:`railvib.study.Case`).
 
     ``after`` is ignored: it is the result of another case of the same ground, passed so that
     the scheduler runs this case after that one, where its k_G table already is. threads:
-    the prediction's threads (the results do not depend on it).
+    the prediction's threads (the results do not depend on it). share_table: other processes
+    will extend the k_G table this case builds (a group leader's followers on other workers):
+    its rows' kappa-tables are saved beside its nodes (:func:`railvib.ground.table_cache.
+    save_kappa_tables`), so that they do not build them again.
     Returns the LEVELS arrays, passby_time [s], seconds spent and the worker's process id.
     """
     from ..scenario import parse_scenario
@@ -41,7 +44,7 @@ def compute_case(inputs: dict, after=None, threads: int = 1) -> dict:
     from ..ground import table_cache
 
     start, cpu, nodes = time.perf_counter(), time.process_time(), table_cache.nodes_built()
-    began = time.time()
+    began, tables = time.time(), table_cache.snapshot()
     scenario = parse_scenario(inputs["scenario"], source="<study case>")
     model = TrainModel(scenario.build_train(), scenario.build_track_ground())
     speed = float(scenario.speeds[0])
@@ -49,6 +52,8 @@ def compute_case(inputs: dict, after=None, threads: int = 1) -> dict:
                                roughness=scenario.build_roughness(), bands=ThirdOctaveBands(*scenario.outputs.bands),
                                reference_velocity=scenario.outputs.reference_velocity,
                                passby_time=scenario.passby_time(speed), threads=threads, **inputs["settings"])
+    if share_table:
+        table_cache.save_kappa_tables(since=tables)
     out = {name: np.asarray(getattr(prediction, name), dtype=float) for name in LEVELS}
     out["passby_time"] = np.float64(prediction.passby_time)
     out["band_centres"] = np.asarray(prediction.band_centres, dtype=float)

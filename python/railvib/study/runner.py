@@ -15,7 +15,9 @@ How the cases reach the workers:
   after it and load the table it saved from the disk cache (``railvib.ground.table_cache``,
   shared by the processes of one machine) instead of building it alongside. A table is
   built once per ground (plus the blocks only other speeds need), not once per case; while
-  other workers wait for a leader, it runs on their threads too.
+  other workers wait for a leader, it runs on their threads too. A leader with followers on
+  other workers also saves its rows' kappa-tables, which those need to extend the rows
+  (:func:`sharing_leaders`).
 - **Nothing lost.** The client writes each result to ``<folder>/cases/<digest>.npz`` the
   moment it arrives (:class:`~railvib.study.cases.CaseStore`, atomic). A study run again
   computes only the cases without a file; a case whose inputs changed has a new digest, so
@@ -192,6 +194,16 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
     return [tuple(entry) for entry in out]
 
 
+def sharing_leaders(planned: list) -> set:
+    """The digests of the leaders (in a :func:`plan`) with followers on other workers: those
+    extend the rows of the leader's k_G table in other processes, so the leader saves the rows'
+    kappa-tables beside its nodes (``compute_case(..., share_table=True)``) and they load them
+    instead of building each again (0.25 s for the second worker of a 20-case sweep)."""
+    where = {case.digest: address for case, address, _, _ in planned}
+    return {leader.digest for _, address, leader, _ in planned
+            if leader is not None and address != where[leader.digest]}
+
+
 def _balance(out: list, workers: dict) -> None:
     """Evens out the cases per thread of a plan (in place): whole chains can leave one worker
     a chain longer than another (five speeds of four cases on two workers: 12 cases against 8,
@@ -231,12 +243,15 @@ def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Option
         threads = {address: max(1, int(w.get("nthreads", 1))) for address, w in info.items()}
         hosts = {address: w.get("host") for address, w in info.items()}
         by_digest = {}
+        planned = plan(todo, threads, hosts)
+        sharing = sharing_leaders(planned)
         # Loose restrictions: a case prefers its worker, but an idle worker may steal it, and
         # it runs elsewhere if its worker dies. A worker runs what it holds in submission order.
-        for case, address, leader, cores in plan(todo, threads, hosts):
+        for case, address, leader, cores in planned:
             after = (by_digest[leader.digest],) if leader is not None else ()
             future = client.submit(compute_case, case.inputs, *after, threads=cores, key=f"railvib-case-{case.digest}",
-                                   pure=False, workers=[address], allow_other_workers=True)
+                                   share_table=case.digest in sharing, pure=False, workers=[address],
+                                   allow_other_workers=True)
             by_digest[case.digest] = future
             futures[future] = case
         for future in as_completed(list(futures), loop=client.loop):

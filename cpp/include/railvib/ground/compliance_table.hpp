@@ -59,6 +59,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "railvib/ground/batched_compliance.hpp"
@@ -151,7 +152,53 @@ class ComplianceTable {
     ground_ = nullptr;  // needed only while building
   }
 
+  /// @brief What a built table holds, to be kept (saved to disk) and made into the same table
+  /// again by ComplianceTable(Content): its panels' coefficients and bounds, its far-field form
+  /// and what was measured while building. A table made from its own content evaluates bit for
+  /// bit as the table built from the ground.
+  struct Content {
+    Real omega = 0.0;            ///< [rad/s], >= 0
+    Real tolerance = 0.0;        ///< the panels' relative accuracy it was built to
+    bool scaled = false;         ///< kappa G tabulated (static ground on a half-space)
+    Real dense_end = 0.0;        ///< [rad/m]
+    Real relative_error = 0.0;
+    Complex tail_constant = 0.0; ///< C of G = C / kappa beyond the end
+    Real tail_error = 0.0;
+    std::size_t evaluations = 0;
+    std::vector<Real> edges;     ///< panel_count + 1, ascending from 0
+    std::vector<std::array<Complex, degree + 1>> coefficients;  ///< per panel
+    std::vector<Real> error;     ///< per panel: bound on |F_table - F|
+  };
+
+  /// @brief A table from the content of one built before (Content).
+  /// @throws std::invalid_argument if the content is not a table's: sizes that disagree, edges
+  /// not ascending from 0, values not finite, a tolerance out of range
+  explicit ComplianceTable(Content content)
+      : ground_(nullptr), omega_(content.omega), tolerance_(content.tolerance), scaled_(content.scaled),
+        dense_end_(content.dense_end), edges_(std::move(content.edges)), coefficients_(std::move(content.coefficients)),
+        error_(std::move(content.error)), relative_error_(content.relative_error),
+        tail_constant_(content.tail_constant), tail_error_(content.tail_error), evaluations_(content.evaluations) {
+    const auto finite = [](Complex z) { return std::isfinite(z.real()) && std::isfinite(z.imag()); };
+    bool valid = std::isfinite(omega_) && omega_ >= 0.0 && tolerance_ >= 1e-13 && tolerance_ <= 1e-2 &&
+                 std::isfinite(dense_end_) && std::isfinite(relative_error_) && std::isfinite(tail_error_) &&
+                 finite(tail_constant_) && !coefficients_.empty() && edges_.size() == coefficients_.size() + 1 &&
+                 error_.size() == coefficients_.size() && edges_.front() == 0.0;
+    for (std::size_t i = 0; valid && i < coefficients_.size(); ++i) {
+      valid = edges_[i + 1] > edges_[i] && std::isfinite(edges_[i + 1]) && std::isfinite(error_[i]);
+      for (const Complex& c : coefficients_[i]) valid = valid && finite(c);
+    }
+    if (!valid) throw std::invalid_argument("the content is not a ComplianceTable's");
+  }
+
+  /// @brief This table's content (ComplianceTable(Content) makes it again).
+  Content content() const {
+    return Content{omega_, tolerance_, scaled_, dense_end_, relative_error_, tail_constant_, tail_error_,
+                   evaluations_, edges_, coefficients_, error_};
+  }
+
   Real omega() const { return omega_; }
+  /// The panels' relative accuracy the table was built to.
+  Real tolerance() const { return tolerance_; }
   /// True when the table holds kappa G (static ground on a half-space), else G.
   bool scaled() const { return scaled_; }
   std::size_t panel_count() const { return coefficients_.size(); }

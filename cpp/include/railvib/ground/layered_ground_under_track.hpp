@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "railvib/ground/ground_under_track.hpp"
@@ -47,6 +48,11 @@ class LayeredGroundUnderTrack final : public GroundUnderTrack {
   /// The integrals at one |omega| [rad/s] (one kappa-table), for callers that evaluate the
   /// same frequency in several batches (H(beta, y, -omega) is the conjugate).
   StripLoadIntegrals integrals(Real omega) const { return StripLoadIntegrals(ground_, std::abs(omega), half_width_, tolerance_); }
+  /// The same integrals on a kappa-table built before at |omega| (StripLoadIntegrals' second
+  /// constructor): nothing of G is computed.
+  StripLoadIntegrals integrals(Real omega, ComplianceTable table) const {
+    return StripLoadIntegrals(ground_, std::abs(omega), half_width_, tolerance_, std::move(table));
+  }
   Real half_width() const { return half_width_; }
   Real tolerance() const { return tolerance_; }
 

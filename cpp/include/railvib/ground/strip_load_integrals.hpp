@@ -279,7 +279,27 @@ class StripLoadIntegrals {
         omega_(checked_(omega, "omega [rad/s]")),
         half_width_(checked_half_width_(half_width)),
         tolerance_(checked_tolerance_(tolerance)),
-        table_(ground_, std::abs(omega), std::max(1e-12, std::min(1e-2, 1e-3 * tolerance))) {}
+        table_(ground_, std::abs(omega), table_tolerance(tolerance_)) {}
+
+  /// @brief The same integrals with their kappa-table given: one built before for this ground
+  /// at |omega| (ComplianceTable::Content, kept on disk), so that nothing of G is computed.
+  /// @throws std::invalid_argument as above, or if the table is not one of |omega| built to
+  /// this tolerance (the caller vouches for the ground: railvib.ground.table_cache keys its
+  /// files by it)
+  StripLoadIntegrals(LayeredGround ground, Real omega, Real half_width, Real tolerance, ComplianceTable table)
+      : ground_(std::move(ground)),
+        omega_(checked_(omega, "omega [rad/s]")),
+        half_width_(checked_half_width_(half_width)),
+        tolerance_(checked_tolerance_(tolerance)),
+        table_(std::move(table)) {
+    if (table_.omega() != std::abs(omega_) || table_.tolerance() != table_tolerance(tolerance_))
+      throw std::invalid_argument("the kappa-table given is not one of |omega| = " + std::to_string(std::abs(omega_)) +
+                                  " rad/s at this tolerance");
+  }
+
+  /// The kappa-table's relative accuracy for integrals to `tolerance`: a thousandth of it,
+  /// within [1e-12, 1e-2].
+  static Real table_tolerance(Real tolerance) { return std::max(1e-12, std::min(1e-2, 1e-3 * tolerance)); }
 
   Real omega() const { return omega_; }
   Real half_width() const { return half_width_; }

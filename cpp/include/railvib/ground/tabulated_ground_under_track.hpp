@@ -187,6 +187,45 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     }
   }
 
+  /// @brief The kappa-tables the table holds, for saving: those of the rows with blocks still
+  /// to build (a row's is kept until the row is complete), as (row, content) pairs. Another
+  /// process extending those rows (a study's other workers, a later run at another speed) loads
+  /// them (load_kappa_tables) instead of building each again.
+  std::vector<std::pair<std::size_t, ComplianceTable::Content>> kappa_tables() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::pair<std::size_t, ComplianceTable::Content>> out;
+    for (std::size_t j = 0; j < integrals_.size(); ++j)
+      if (integrals_[j]) out.emplace_back(j, integrals_[j]->table().content());
+    return out;
+  }
+
+  /// @brief Kappa-tables saved by kappa_tables() of a table with the same ground, half-width,
+  /// tolerance and grids (the caller's responsibility, as for load_blocks): installed for the
+  /// rows that have none, are not complete and are not having theirs built; the others are left
+  /// as they are. A block built from a loaded kappa-table is the block built from a computed one,
+  /// bit for bit (the same coefficients, the same arithmetic).
+  /// @throws std::invalid_argument for a row out of range or a content that is not that row's
+  /// kappa-table (its omega and tolerance; ComplianceTable(Content))
+  void load_kappa_tables(std::vector<std::pair<std::size_t, ComplianceTable::Content>> tables) {
+    std::vector<std::pair<std::size_t, std::unique_ptr<StripLoadIntegrals>>> made;  // checked outside the lock
+    made.reserve(tables.size());
+    for (auto& [row, content] : tables) {
+      if (row >= omegas_.size())
+        throw std::invalid_argument("kappa-table row " + std::to_string(row) + " out of range (" +
+                                    std::to_string(omegas_.size()) + " rows)");
+      made.emplace_back(row, std::make_unique<StripLoadIntegrals>(
+                                 exact_->integrals(omegas_[row], ComplianceTable(std::move(content)))));
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [row, integrals] : made) {
+      bool complete = true;
+      for (std::size_t k = 0; k < blocks_per_row_ && complete; ++k)
+        complete = ready_[row * blocks_per_row_ + k].load(std::memory_order_relaxed);
+      if (integrals_[row] || row_claimed_[row] || complete) continue;
+      integrals_[row] = std::move(integrals);
+    }
+  }
+
   /// k_G(beta, omega) = 1/H [N/m^2] for n pairs (0 where H is infinite, as the exact ground).
   void stiffness(const Real* beta, const Real* omega, std::size_t n, Complex* out) const override {
     centreline(beta, omega, n, out);
