@@ -205,10 +205,13 @@ def main() -> None:
     print(f"   the table's first case (the others wait for it): {leader['seconds']:.1f} s on 2 workers' threads, "
           f"{min(result_one.stats['records'], key=lambda r: r['began'])['seconds']:.1f} s on one")
     print(f"   speed-up 2 workers / 1 worker: {one / two:.2f}x   (results identical: {same})")
-    groups = {}
-    for record in result_two.stats["records"]:
-        groups.setdefault(record["group"], set()).add(record["pid"])
-    print(f"   cases per worker (2 workers): {sorted(np.unique([r['pid'] for r in result_two.stats['records']], return_counts=True)[1].tolist())}")
+    workers_of_two = {}
+    for record in sorted(result_two.stats["records"], key=lambda r: r["began"]):
+        workers_of_two.setdefault(record["pid"], []).append(record)
+    for k, records in enumerate(workers_of_two.values(), start=1):
+        print(f"   2 workers, worker {k}{' (the first case)' if k == 1 else ''}: {len(records)} cases, "
+              f"{sum(r['seconds'] for r in records):.1f} s case time, {sum(r['cpu_seconds'] for r in records):.1f} s CPU, "
+              f"{sum(r['table_nodes'] for r in records):.0f} k_G nodes built")
     print(f"   at this point: {_uptime()}")
 
     # 2. per-case overhead: the table on disk (cache-2 is warm), loop vs two-worker study

@@ -211,9 +211,9 @@ def _balance(out: list, workers: dict) -> None:
     not move them). While moving one case from the most loaded worker to the least loaded
     makes the largest load smaller, the most loaded worker's last case that is not a leader
     goes to the end of the least loaded one's queue: it runs last there, long after its
-    leader, and reads the table from disk (the nodes of its speed the other worker built are
-    built again, a few thousand, tens of milliseconds; on a worker that held no case of its
-    ground, the rows' kappa-tables too, under a second, against as much idle time)."""
+    leader, and reads the table from disk (the nodes of its speed the other worker built
+    meanwhile are built again: 6-10 thousand of the sweep's 222 thousand, ~0.1 s, against as
+    much idle time)."""
     count = {address: 0 for address in workers}
     for entry in out:
         count[entry[1]] += 1
