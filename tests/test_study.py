@@ -182,6 +182,15 @@ def test_the_plan_evens_out_the_cases_per_thread():
     counts = [sum(e[1] == a for e in planned) for a in ("a", "b")]
     assert sorted(counts) == [10, 10], counts
     assert planned[0][2] is None and all(e[2] is planned[0][0] for e in planned[1:])  # one leader, first
+    # the chain split between the workers: the giving worker runs its part right after its first
+    # chain (its nodes saved early), the receiving one its part last
+    queues = {a: [e[0].inputs["scenario"]["speeds"][0] for e in planned if e[1] == a] for a in ("a", "b")}
+    split = set(queues["a"]) & set(queues["b"])
+    assert len(split) == 1, queues
+    (speed,) = split
+    giver = planned[0][1]                                   # the leader's worker (12 cases) gives
+    receiver = "b" if giver == "a" else "a"
+    assert queues[giver][:6] == [20.0] * 4 + [speed] * 2 and queues[receiver][-2:] == [speed] * 2, queues
     # weighted by threads: a worker of two threads takes twice the cases of a one-thread worker
     planned = plan(_cases([("g", s) for s in (20.0, 25.0, 30.0) for _ in range(4)]), {"a": 2, "b": 1})
     counts = {a: sum(e[1] == a for e in planned) for a in ("a", "b")}

@@ -22,7 +22,8 @@ The rows' kappa-tables. A block of nodes is built from its row's kappa-table (G 
 frequency, ~0.4 ms on the Table 2 ground), which the table keeps while the row has blocks left
 to build. A process that loaded the nodes from the file but extends their rows (a study's
 worker running other speeds than the case that built the table) would build those kappa-tables
-again: 560 rows, 0.25 s, for a second worker of a 20-case sweep. So the case that builds a
+again: the second worker of a 20-case sweep extends 560 of the 840 rows the first case built,
+~0.44 ms each (its first case, 0.78 s, took 0.67 s with them loaded). So the case that builds a
 table for others (a study's group leader, :func:`save_kappa_tables`) also saves them, to
 ``<cache>/kG-<key>-kappa-tables.npz`` (~13 kB a row, 11 MB for that sweep's 840 rows), and a
 process making the same table loads them with its nodes. A block built on a loaded kappa-table
