@@ -179,22 +179,27 @@ def test_the_plan_evens_out_the_cases_per_thread():
     cases = _cases([("g", s) for s in (20.0, 25.0, 30.0, 35.0, 40.0) for _ in range(4)])
     planned = plan(cases, {"a": 1, "b": 1}, {"a": "host", "b": "host"})
     assert sorted(e[0].digest for e in planned) == sorted(c.digest for c in cases)   # each case once
-    counts = [sum(e[1] == a for e in planned) for a in ("a", "b")]
-    assert sorted(counts) == [10, 10], counts
     assert planned[0][2] is None and all(e[2] is planned[0][0] for e in planned[1:])  # one leader, first
+    # 19 cases after the leader, which runs on both workers' threads: the odd one on its worker
+    giver = planned[0][1]
+    receiver = "b" if giver == "a" else "a"
+    counts = {a: sum(e[1] == a for e in planned) for a in ("a", "b")}
+    assert counts[giver] == 1 + 10 and counts[receiver] == 9, counts
     # the chain split between the workers: the giving worker runs its part right after its first
     # chain (its nodes saved early), the receiving one its part last
     queues = {a: [e[0].inputs["scenario"]["speeds"][0] for e in planned if e[1] == a] for a in ("a", "b")}
     split = set(queues["a"]) & set(queues["b"])
     assert len(split) == 1, queues
     (speed,) = split
-    giver = planned[0][1]                                   # the leader's worker (12 cases) gives
-    receiver = "b" if giver == "a" else "a"
-    assert queues[giver][:6] == [20.0] * 4 + [speed] * 2 and queues[receiver][-2:] == [speed] * 2, queues
-    # weighted by threads: a worker of two threads takes twice the cases of a one-thread worker
+    assert queues[giver][:6] == [20.0] * 4 + [speed] * 2 and queues[receiver][-1] == speed, queues
+    # weighted by threads: a worker of two threads takes about twice the cases of a one-thread
+    # worker (after the leader, on all three threads, 8 on two threads against 3 on one)
     planned = plan(_cases([("g", s) for s in (20.0, 25.0, 30.0) for _ in range(4)]), {"a": 2, "b": 1})
     counts = {a: sum(e[1] == a for e in planned) for a in ("a", "b")}
-    assert counts == {"a": 8, "b": 4}, counts
+    assert counts == {"a": 9, "b": 3}, counts
+    # the odd case stays where it is when the workers do not wait for the leader (another host)
+    planned = plan(cases, {"a": 1, "b": 1}, {"a": "one", "b": "two"})
+    assert sorted(sum(e[1] == a for e in planned) for a in ("a", "b")) == [10, 10]
     # a Monte Carlo (every case its own leader) is balanced by whole groups, nothing moved
     planned = plan(_cases([(f"g{i}", 20.0) for i in range(5)]), {"a": 1, "b": 1})
     assert sorted(sum(e[1] == a for e in planned) for a in ("a", "b")) == [2, 3]

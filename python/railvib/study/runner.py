@@ -184,6 +184,7 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
     for entry in out:
         first.setdefault(entry[1], entry)
     heads = {id(entry[0]): entry for entry in first.values() if entry[2] is None}
+    lenders: dict = {}
     for address, entry in first.items():
         leader = entry[2]
         if leader is None or id(leader) not in heads:
@@ -191,7 +192,34 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
         head = heads[id(leader)]
         if hosts.get(address) == hosts.get(head[1]):
             head[3] += workers[address]                 # this worker waits for the leader: lend its threads
+            lenders.setdefault(head[1], []).append(address)
+    for address, lending in lenders.items():
+        _odd_case_to_the_leader(out, workers, address, lending)
     return [tuple(entry) for entry in out]
+
+
+def _odd_case_to_the_leader(out: list, workers: dict, address: str, lenders: list) -> None:
+    """The worker ``address`` of a leader that the workers ``lenders`` wait for (lending it
+    their threads) takes the odd case once the cases are even (in place): they are all busy
+    with the leader, so what counts is what each runs after it, and the leader's worker runs
+    those cases cheapest (its followers of the leader's speed find their nodes built; the
+    others load the table and extend its rows at new speeds). The 20-case sweep on two workers:
+    10 cases after the leader against 9, not 9 against 10 (the second worker's 10 took 7.2 s,
+    the first worker's 9, 6.1 s). A lender's last case that is not a leader moves to the end of
+    the leader's worker's queue while the lender has more cases per thread after the leader and
+    the move leaves the leader's worker no more than the lender had."""
+    count = {a: sum(entry[1] == a for entry in out) for a in [address] + lenders}
+    for lender in lenders:
+        while (count[address] - 1) / workers[address] < count[lender] / workers[lender] \
+                and count[address] / workers[address] <= count[lender] / workers[lender]:
+            movable = [i for i, entry in enumerate(out) if entry[1] == lender and entry[2] is not None]
+            if len(movable) < 2:   # its first case stays: it waits for the leader, lending its threads
+                break
+            entry = out.pop(movable[-1])
+            entry[1], entry[3] = address, workers[address]
+            out.append(entry)
+            count[lender] -= 1
+            count[address] += 1
 
 
 def sharing_leaders(planned: list) -> set:
