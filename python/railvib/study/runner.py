@@ -141,11 +141,12 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
     cases of one speed read the same blocks of it: such a chain goes to one worker. Chains are
     placed on the least loaded worker (load: cases per thread), on one already holding the
     group while that costs at most one chain of balance; then single cases move until the
-    cases per thread differ by at most one (:func:`_balance`). The group's first case (its leader)
-    runs first and builds the table; every other case of the group takes the leader's result
-    as an argument, so that none starts before the table is on disk, not even one an idle
-    worker steals from the leader's own queue (which built the whole table a second time
-    alongside: a 20-case sweep on two workers built 370k nodes instead of 207k).
+    cases per thread differ by at most one (:func:`_balance`), the odd one to a leader's
+    worker when the others wait for it (:func:`_odd_case_to_the_leader`). The group's first
+    case (its leader) runs first and builds the table; every other case of the group takes the
+    leader's result as an argument, so that none starts before the table is on disk, not even
+    one an idle worker steals from the leader's own queue (which built the whole table a second
+    time alongside: a 20-case sweep on two workers built 370k nodes instead of 207k).
 
     A worker whose first case waits for a leader has nothing to do until the leader is done:
     the leader then runs with its own threads plus those of the waiting workers on its host
