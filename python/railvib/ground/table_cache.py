@@ -12,10 +12,23 @@ parameters), the half-width, the tolerance, the grid ratios and range, the block
 railvib version and a hash of the compiled engine (a rebuilt engine starts afresh). A file
 that does not match its key, or cannot be read, is ignored with a warning and replaced.
 
-Where: ``$RAILVIB_CACHE_DIR``, else ``$XDG_CACHE_HOME/railvib``, else ``~/.cache/railvib``;
-``RAILVIB_CACHE_DIR=off`` (or empty) disables the cache. Saving happens after each prediction
-and at exit, only if nodes were added; files are written to a temporary name and renamed, so
-concurrent runs never read half a file (the last writer's file wins; it holds what it read).
+Where: the cache folder of :mod:`railvib.disk_cache` (``$RAILVIB_CACHE_DIR``, else
+``~/.cache/railvib``; ``RAILVIB_CACHE_DIR=off`` disables it). Saving happens after each
+prediction and at exit, only if nodes were added; a file is written under a temporary name and
+renamed, so concurrent runs never read half a file (the last writer's file wins; it holds what
+it read).
+
+The rows' kappa-tables. A block of nodes is built from its row's kappa-table (G at that
+frequency, ~0.4 ms on the Table 2 ground), which the table keeps while the row has blocks left
+to build. A process that loaded the nodes from the file but extends their rows (a study's
+worker running other speeds than the case that built the table) would build those kappa-tables
+again: the second worker of a 20-case sweep extends 560 of the 840 rows the first case built,
+~0.44 ms each (its first case, 0.78 s, took 0.67 s with them loaded). So the case that builds a
+table for others (a study's group leader, :func:`save_kappa_tables`) also saves them, to
+``<cache>/kG-<key>-kappa-tables.npz`` (~13 kB a row, 11 MB for that sweep's 840 rows), and a
+process making the same table loads them with its nodes. A block built on a loaded kappa-table
+is the block built on a computed one, bit for bit. They are not saved after every prediction:
+most runs extend no row another process needs, and the file is several times the nodes'.
 """
 
 from __future__ import annotations
@@ -23,8 +36,6 @@ from __future__ import annotations
 import atexit
 import functools
 import hashlib
-import os
-import tempfile
 import warnings
 from pathlib import Path
 from typing import Optional
@@ -32,6 +43,8 @@ from typing import Optional
 import numpy as np
 
 from .. import _core
+from .. import disk_cache
+from ..disk_cache import directory
 from ..version import __version__
 
 #: What the files hold: the centreline displacement H = 1/k_G at the (slowness, omega)
@@ -41,15 +54,6 @@ FORMAT = "H-slowness-blocks-1"
 #: oldest is saved and let go beyond MAX_TABLES (as railvib.ground.under_track keeps 8 in memory).
 _TABLES: dict = {}
 MAX_TABLES = 8
-
-
-def directory() -> Optional[Path]:
-    """The cache folder, or None if disabled (``RAILVIB_CACHE_DIR=off`` or empty)."""
-    value = os.environ.get("RAILVIB_CACHE_DIR")
-    if value is not None:
-        return None if value.strip().lower() in ("", "off", "0", "none") else Path(value).expanduser()
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "railvib"
 
 
 @functools.lru_cache(maxsize=1)
@@ -67,7 +71,7 @@ def key(ground, half_width: float, tolerance: float, slowness_ratio: float, omeg
     parts = (repr(ground), repr(float(half_width)), repr(float(tolerance)), repr(float(slowness_ratio)),
              repr(float(omega_ratio)), repr(sorted((k, float(v)) for k, v in grid_range.items())),
              repr(_core.TabulatedGroundUnderTrack.block_size), FORMAT, __version__, _engine_fingerprint())
-    return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
+    return disk_cache.key(*parts)
 
 
 def _path(name: str) -> Optional[Path]:
@@ -88,11 +92,37 @@ def _read(table, name: str, path: Path) -> None:
                       RuntimeWarning, stacklevel=3)
 
 
+#: What the kappa-table files hold: _core.TabulatedGroundUnderTrack.kappa_tables()'s arrays.
+KAPPA_FORMAT = "kappa-tables-1"
+_KAPPA_FIELDS = ("rows", "panels", "scaled", "evaluations", "scalars", "edges", "coefficients", "errors")
+
+
+def _kappa_path(name: str) -> Optional[Path]:
+    folder = directory()
+    return None if folder is None else folder / f"kG-{name}-kappa-tables.npz"
+
+
+def _read_kappa_tables(table, name: str, path: Path) -> None:
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if (str(data["key"]) != name or str(data["format"]) != KAPPA_FORMAT
+                    or int(data["frequency_nodes"]) != table.frequency_nodes):
+                raise ValueError("the file's key, format or table size does not match")
+            table.load_kappa_tables(**{field: data[field] for field in _KAPPA_FIELDS})
+    except Exception as error:  # as for the nodes: never stops a prediction
+        warnings.warn(f"railvib: ignoring the kappa-table cache file {path} ({error}); it will be rewritten",
+                      RuntimeWarning, stacklevel=3)
+
+
 def attach(table, name: str) -> None:
-    """Load the saved nodes of table ``name`` (if any) and register it for saving."""
+    """Load the saved nodes of table ``name`` (if any) and its rows' kappa-tables (if saved),
+    and register it for saving."""
     path = _path(name)
     if path is not None and path.is_file():
         _read(table, name, path)
+    kappa_path = _kappa_path(name)
+    if kappa_path is not None and kappa_path.is_file():
+        _read_kappa_tables(table, name, kappa_path)
     _TABLES[name] = [table, table.nodes_built]
     while len(_TABLES) > MAX_TABLES:
         oldest = next(iter(_TABLES))
@@ -126,25 +156,39 @@ def save(name: Optional[str] = None) -> None:
         if path is None or nodes == saved:
             continue
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
             if path.is_file():  # keep what another run added meanwhile
                 _read(table, table_name, path)
             index, values = table.built_blocks()
-            # A name unique to this writer (not just this process: the threads of one process,
-            # or processes of the same id on other hosts sharing the folder, save too), in the
-            # same folder so that os.replace is an atomic rename.
-            handle, temporary = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp.npz", dir=path.parent)
-            try:
-                with os.fdopen(handle, "wb") as stream:
-                    np.savez(stream, key=np.array(table_name), blocks=np.array(table.block_count), index=index,
-                             values=values)
-                os.replace(temporary, path)
-            except BaseException:
-                Path(temporary).unlink(missing_ok=True)
-                raise
+            disk_cache.write_atomically(path, lambda stream: np.savez(
+                stream, key=np.array(table_name), blocks=np.array(table.block_count), index=index, values=values))
             entry[1] = table.nodes_built
         except OSError as error:
             warnings.warn(f"railvib: could not save the k_G cache {path} ({error})", RuntimeWarning, stacklevel=2)
+
+
+def snapshot() -> dict:
+    """The nodes each registered table holds now, by name (for :func:`save_kappa_tables`)."""
+    return {name: entry[0].nodes_built for name, entry in _TABLES.items()}
+
+
+def save_kappa_tables(since: Optional[dict] = None) -> None:
+    """Save the kappa-tables of the registered tables that gained nodes since ``since`` (a
+    :func:`snapshot`; all tables if None), for other processes that will extend their rows
+    (module text). Never raises."""
+    for table_name, (table, _) in list(_TABLES.items()):
+        path = _kappa_path(table_name)
+        if path is None or (since is not None and since.get(table_name) == table.nodes_built):
+            continue
+        arrays = table.kappa_tables()
+        if arrays["rows"].size == 0:
+            continue
+        try:
+            disk_cache.write_atomically(path, lambda stream: np.savez(
+                stream, key=np.array(table_name), format=np.array(KAPPA_FORMAT),
+                frequency_nodes=np.array(table.frequency_nodes), **arrays))
+        except OSError as error:
+            warnings.warn(f"railvib: could not save the kappa-table cache {path} ({error})", RuntimeWarning,
+                          stacklevel=2)
 
 
 atexit.register(save)

@@ -15,7 +15,9 @@ How the cases reach the workers:
   after it and load the table it saved from the disk cache (``railvib.ground.table_cache``,
   shared by the processes of one machine) instead of building it alongside. A table is
   built once per ground (plus the blocks only other speeds need), not once per case; while
-  other workers wait for a leader, it runs on their threads too.
+  other workers wait for a leader, it runs on their threads too. A leader with followers on
+  other workers also saves its rows' kappa-tables, which those need to extend the rows
+  (:func:`sharing_leaders`).
 - **Nothing lost.** The client writes each result to ``<folder>/cases/<digest>.npz`` the
   moment it arrives (:class:`~railvib.study.cases.CaseStore`, atomic). A study run again
   computes only the cases without a file; a case whose inputs changed has a new digest, so
@@ -139,11 +141,12 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
     cases of one speed read the same blocks of it: such a chain goes to one worker. Chains are
     placed on the least loaded worker (load: cases per thread), on one already holding the
     group while that costs at most one chain of balance; then single cases move until the
-    cases per thread differ by at most one (:func:`_balance`). The group's first case (its leader)
-    runs first and builds the table; every other case of the group takes the leader's result
-    as an argument, so that none starts before the table is on disk, not even one an idle
-    worker steals from the leader's own queue (which built the whole table a second time
-    alongside: a 20-case sweep on two workers built 370k nodes instead of 207k).
+    cases per thread differ by at most one (:func:`_balance`), the odd one to a leader's
+    worker when the others wait for it (:func:`_odd_case_to_the_leader`). The group's first
+    case (its leader) runs first and builds the table; every other case of the group takes the
+    leader's result as an argument, so that none starts before the table is on disk, not even
+    one an idle worker steals from the leader's own queue (which built the whole table a second
+    time alongside: a 20-case sweep on two workers built 370k nodes instead of 207k).
 
     A worker whose first case waits for a leader has nothing to do until the leader is done:
     the leader then runs with its own threads plus those of the waiting workers on its host
@@ -182,6 +185,7 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
     for entry in out:
         first.setdefault(entry[1], entry)
     heads = {id(entry[0]): entry for entry in first.values() if entry[2] is None}
+    lenders: dict = {}
     for address, entry in first.items():
         leader = entry[2]
         if leader is None or id(leader) not in heads:
@@ -189,7 +193,50 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
         head = heads[id(leader)]
         if hosts.get(address) == hosts.get(head[1]):
             head[3] += workers[address]                 # this worker waits for the leader: lend its threads
+            lenders.setdefault(head[1], []).append(address)
+    for address, lending in lenders.items():
+        _odd_case_to_the_leader(out, workers, address, lending)
     return [tuple(entry) for entry in out]
+
+
+def _odd_case_to_the_leader(out: list, workers: dict, address: str, lenders: list) -> None:
+    """The worker ``address`` of a leader that the workers ``lenders`` wait for (lending it
+    their threads) takes the odd case once the cases are even (in place): they are all busy
+    with the leader, so what counts is what each runs after it, and the leader's worker runs
+    those cases cheapest (its followers of the leader's speed find their nodes built; the
+    others load the table and extend its rows at new speeds). The 20-case sweep on two workers:
+    10 cases after the leader against 9, not 9 against 10 (the second worker's 10 took 7.2 s,
+    the first worker's 9, 6.1 s). A lender's last case that is not a leader moves to the end of
+    the leader's worker's queue while the lender has more cases per thread after the leader and
+    the move leaves the leader's worker no more than the lender had."""
+    count = {a: sum(entry[1] == a for entry in out) for a in [address] + lenders}
+    for lender in lenders:
+        while (count[address] - 1) / workers[address] < count[lender] / workers[lender] \
+                and count[address] / workers[address] <= count[lender] / workers[lender]:
+            movable = [i for i, entry in enumerate(out) if entry[1] == lender and entry[2] is not None]
+            if len(movable) < 2:   # its first case stays: it waits for the leader, lending its threads
+                break
+            entry = out.pop(movable[-1])
+            entry[1], entry[3] = address, workers[address]
+            out.append(entry)
+            count[lender] -= 1
+            count[address] += 1
+
+
+def sharing_leaders(planned: list) -> set:
+    """The digests of the leaders (in a :func:`plan`) with followers on other workers: those
+    extend the rows of the leader's k_G table in other processes, so the leader saves the rows'
+    kappa-tables beside its nodes (``compute_case(..., share_table=True)``) and they load them
+    instead of building each again (560 rows, ~0.44 ms each, for the second worker of a 20-case
+    sweep)."""
+    where = {case.digest: address for case, address, _, _ in planned}
+    return {leader.digest for _, address, leader, _ in planned
+            if leader is not None and address != where[leader.digest]}
+
+
+def _chain(case) -> tuple:
+    """The chain of a case: its group and its speed."""
+    return case.group, case.inputs["scenario"]["speeds"][0]
 
 
 def _balance(out: list, workers: dict) -> None:
@@ -199,25 +246,43 @@ def _balance(out: list, workers: dict) -> None:
     not move them). While moving one case from the most loaded worker to the least loaded
     makes the largest load smaller, the most loaded worker's last case that is not a leader
     goes to the end of the least loaded one's queue: it runs last there, long after its
-    leader, and reads the table from disk (the nodes of its speed the other worker built are
-    built again, a few thousand, tens of milliseconds; on a worker that held no case of its
-    ground, the rows' kappa-tables too, under a second, against as much idle time)."""
+    leader, and reads the table from disk.
+
+    What the giving worker kept of such a chain then runs right after its first chain: the
+    nodes of that speed are built and saved early, and the receiving worker, which merges the
+    table file into its own at every save, has them by the time the moved cases run at the end
+    of its queue. Left at the end of both queues, the two halves ran at once and built those
+    nodes twice (6-14 thousand of the sweep's 222 thousand)."""
     count = {address: 0 for address in workers}
     for entry in out:
         count[entry[1]] += 1
+    split = set()   # (giving worker, chain)
     while True:
         most = max(count, key=lambda a: (count[a] / workers[a], a))
         least = min(count, key=lambda a: (count[a] / workers[a], a))
         if (count[least] + 1) / workers[least] >= count[most] / workers[most]:
-            return
+            break
         movable = [i for i, entry in enumerate(out) if entry[1] == most and entry[2] is not None]
         if not movable:
-            return
+            break
         entry = out.pop(movable[-1])
+        split.add((most, _chain(entry[0])))
         entry[1], entry[3] = least, workers[least]
         out.append(entry)
         count[most] -= 1
         count[least] += 1
+    for address, chain in split:
+        own = [i for i, entry in enumerate(out) if entry[1] == address]
+        first = _chain(out[own[0]][0])
+        kept = [i for i in own if _chain(out[i][0]) == chain]
+        if chain == first or not kept:
+            continue
+        after = max(i for i in own if _chain(out[i][0]) == first)   # the last case of its first chain
+        entries = [out[i] for i in kept]
+        for i in reversed(kept):
+            del out[i]
+        position = after + 1 - sum(i < after for i in kept)
+        out[position:position] = entries
 
 
 def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Optional[int], timeout: float) -> None:
@@ -231,12 +296,15 @@ def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Option
         threads = {address: max(1, int(w.get("nthreads", 1))) for address, w in info.items()}
         hosts = {address: w.get("host") for address, w in info.items()}
         by_digest = {}
+        planned = plan(todo, threads, hosts)
+        sharing = sharing_leaders(planned)
         # Loose restrictions: a case prefers its worker, but an idle worker may steal it, and
         # it runs elsewhere if its worker dies. A worker runs what it holds in submission order.
-        for case, address, leader, cores in plan(todo, threads, hosts):
+        for case, address, leader, cores in planned:
             after = (by_digest[leader.digest],) if leader is not None else ()
             future = client.submit(compute_case, case.inputs, *after, threads=cores, key=f"railvib-case-{case.digest}",
-                                   pure=False, workers=[address], allow_other_workers=True)
+                                   share_table=case.digest in sharing, pure=False, workers=[address],
+                                   allow_other_workers=True)
             by_digest[case.digest] = future
             futures[future] = case
         for future in as_completed(list(futures), loop=client.loop):
