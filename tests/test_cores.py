@@ -36,13 +36,13 @@ def test_the_prediction_runs_its_linear_algebra_on_one_blas_thread(monkeypatch):
     if before == 1:
         pytest.skip("numpy's BLAS runs on one thread here already (one core, or a limit set outside)")
     seen = []
-    original = rv.TrainModel.observation_forces
+    original = rv.TrainModel.observation_force_rule
 
     def spy(self, *args, **kwargs):
         seen.append(_blas_threads())
         return original(self, *args, **kwargs)
 
-    monkeypatch.setattr(rv.TrainModel, "observation_forces", spy)
+    monkeypatch.setattr(rv.TrainModel, "observation_force_rule", spy)
     model = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")]),
                           rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004")))
     model.predict(speed=30.0, distances=[10.0], roughness=rv.roughness.preset("combined_default"), bands=(10, 12.5))

@@ -152,7 +152,8 @@ def test_observation_forces_give_the_same_sum_over_the_axles():
 def test_observation_forces_of_the_coarser_rows_are_those_of_that_table(coaches):
     # the pair (Q~, Q~ coarser) of one call is the forces of the table and those of its rows
     # alone, each as a call of its own would give them: in the engine (one coach, 4 axles)
-    # and in LAPACK (7 coaches, 28 axles, beyond ENGINE_SOLVE_ORDER), to the bit
+    # and from the inverse tables (7 coaches, 28 axles, beyond ENGINE_SOLVE_ORDER: each
+    # table its own grid), to the bit
     m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")] * coaches),
                       rv.TrackGround(rv.presets.track("sheng2004_lighter"), WINKLER))
     c = 30.0

@@ -71,15 +71,14 @@ def test_the_slab_table_is_cut_at_both_crossings_with_a_row_on_each_side():
         seen["rows"] = np.array(frequency)
         return table_of(frequency, speed, threads=threads)
 
-    forces_of = model.observation_forces
+    rule_of = model.observation_force_rule
 
-    def observation_forces(omega, wavenumber, speed, table_frequency, table_values, table_breaks=(),
-                           coarser_rows=None):
+    def observation_force_rule(speed, table_frequency, table_values, table_breaks=(), coarser_rows=None):
         seen.setdefault("breaks", []).append(np.array(table_breaks))
-        return forces_of(omega, wavenumber, speed, table_frequency, table_values, table_breaks, coarser_rows)
+        return rule_of(speed, table_frequency, table_values, table_breaks, coarser_rows)
 
     model.rail_receptance_table = rail_receptance_table
-    model.observation_forces = observation_forces
+    model.observation_force_rule = observation_force_rule
     with pytest.warns(rv.UndampedWaveWarning):
         p = model.predict(speed=25.0, distances=[10.0], roughness=rv.roughness.preset("combined_default"),
                           bands=(80.0, 80.0))

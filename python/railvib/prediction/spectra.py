@@ -131,7 +131,9 @@ class CoupledModel(Protocol):
     train: the :class:`railvib.Train`; track_ground: the :class:`railvib.TrackGround`;
     axle_positions a_l [m] at t = 0, leading first; rail_receptance_table: w_R at the distinct
     axle distances per positive excitation frequency; reduced_forces: the wheel-rail forces
-    with the roughness phase along the train taken out (paper Eq. 22).
+    with the roughness phase along the train taken out (paper Eq. 22); observation_forces and
+    observation_force_rule: the forces as the ground at a fixed point sees them (the second
+    for evaluating them at many nodes).
     """
 
     train: object
@@ -150,6 +152,9 @@ class CoupledModel(Protocol):
 
     def observation_forces(self, omega, wavenumber, speed, table_frequency, table_values,
                            table_breaks=(), coarser_rows=None): ...
+
+
+    def observation_force_rule(self, speed, table_frequency, table_values, table_breaks=(), coarser_rows=None): ...
 
 
 #: Band centres the prediction can compute [Hz] (IEC 61260-1 base-10): 1 to 250 Hz.
@@ -184,6 +189,12 @@ PHASE_POINTS = 16
 #: rises again within the 2 Hz band; with the array-factor points alone, 0.2 Hz apart, that
 #: band was 1 dB high).
 SUBDIVISIONS = 8
+#: Quadrature nodes per call on the forces (observation frequencies in groups of about this
+#: many): a long train's forces are one matrix product per stencil of its inverse table over
+#: the call's nodes (vehicle.observation_forces), ~10 nodes a product at 4096; the 10-coach
+#: force step took 0.11 s at 4096 and 0.16 s at 1024; ~45k nodes make ~11 groups to share
+#: among the threads.
+FORCE_NODES = 4096
 
 CONVENTIONS = ("exp(+i omega t); f~(beta) = int f(x) exp(-i beta x) dx; z down; train in +x, axle l at "
                "x = a_l + c t, receivers at x = 0; P_z two-sided roughness PSD per cycle/m (G_n = 2 P_z); "
@@ -663,28 +674,41 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
         merged[0::2], merged[1::2] = u_qs, np.array(extra).reshape(middle.size, y.size)
         u_qs = merged
     # D with the forces read from every other row of the table too (its error estimate); the
-    # observation frequencies are independent (threads: the engine and LAPACK release the GIL)
+    # observation frequencies are independent (threads: the engine and BLAS release the GIL),
+    # taken in groups of about FORCE_NODES nodes (a long train's forces are matrix products
+    # over the nodes that share a stencil of the inverse table: the more nodes a call has,
+    # the fewer and larger the products)
     D_coarser = np.zeros_like(D)
+    t0 = time.perf_counter()
+    if all_omega.size:
+        rule = model.observation_force_rule(c, table_frequency, table, table_breaks, coarser_rows=coarser)
+    prepared = time.perf_counter() - t0
+    groups = _frequency_groups([o.beta_star.size for o in observations], FORCE_NODES)
 
-    def forces_at(i):
-        o = observations[i]
-        if o.beta_star.size == 0:
+    def forces_at(g):
+        group = [observations[i] for i in groups[g]]
+        nodes = np.cumsum([0] + [o.beta_star.size for o in group])
+        if nodes[-1] == 0:
             return 0.0, 0.0
         t0 = time.perf_counter()
-        Q, Q_coarser = model.observation_forces(o.big_omega, o.beta_star, c, table_frequency, table, table_breaks,
-                                                coarser_rows=coarser)                            # (n, M) each
+        Q, Q_coarser = rule.at(np.concatenate([o.big_omega for o in group]),
+                               np.concatenate([o.beta_star for o in group]))                  # (n, M) each
         t1 = time.perf_counter()
-        psd = roughness.two_sided_psd(o.big_omega / (TWO_PI * c))
-        w = o.weight * psd / (TWO_PI * c ** 2)                                # dn = d beta*/2pi
-        amp = np.abs(o.U) ** 2 * w[:, None]                                   # (n_nodes, n_y)
-        # D_lm of every receiver in one batched product (BLAS)
-        D[i] = np.matmul((Q[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(Q))
-        D_coarser[i] = np.matmul((Q_coarser[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(Q_coarser))
+        for i, o, begin, end in zip(groups[g], group, nodes[:-1], nodes[1:]):
+            if end == begin:
+                continue
+            psd = roughness.two_sided_psd(o.big_omega / (TWO_PI * c))
+            w = o.weight * psd / (TWO_PI * c ** 2)                            # dn = d beta*/2pi
+            amp = np.abs(o.U) ** 2 * w[:, None]                               # (n_nodes, n_y)
+            # D_lm of every receiver in one batched product (BLAS)
+            q, q_coarser = Q[begin:end], Q_coarser[begin:end]
+            D[i] = np.matmul((q[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(q))
+            D_coarser[i] = np.matmul((q_coarser[None] * amp.T[:, :, None]).transpose(0, 2, 1), np.conj(q_coarser))
         return t1 - t0, time.perf_counter() - t1
 
     with progress.task("wheel-rail forces", total=len(observations), unit="frequencies") as shown:
-        spent = _in_threads(forces_at, len(observations), settings.threads, shown)
-    timing.update(forces=sum(t for t, _ in spent), quadrature=sum(t for _, t in spent))
+        spent = _in_threads(forces_at, len(groups), settings.threads, shown, units=[len(g) for g in groups])
+    timing.update(forces=prepared + sum(t for t, _ in spent), quadrature=sum(t for _, t in spent))
 
     # 4. fine frequency grid with the exact array factor
     t0 = time.perf_counter()
@@ -715,38 +739,44 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     starts = np.flatnonzero(np.r_[True, np.diff(pair.ravel()[order]) != 0])
 
     def factors(D):
-        """The coherent q (n_c, n_y, M) and the rest's sums r_d (n_c, n_y, n_d) of D."""
-        coherent, rest = _coherent_part(D)
-        return coherent, np.add.reduceat(rest.reshape(rest.shape[:2] + (-1,))[..., order], starts, axis=-1)
+        """The coherent q (n_c, n_y, M) and the rest's sums r_d (n_c, n_y, n_d) of D (one coarse
+        frequency at a time: for 30 coaches the whole rest is 80 MB)."""
+        coherent = _coherent_part(D)
+        sums = np.empty(D.shape[:2] + (starts.size,), dtype=complex)
+        for i in range(D.shape[0]):
+            rest = D[i] - coherent[i, :, :, None] * np.conj(coherent[i, :, None, :])
+            sums[i] = np.add.reduceat(rest.reshape(rest.shape[0], -1)[:, order], starts, axis=-1)
+        return coherent, sums
 
     coherent, rest = factors(D)
-    # exp(i 2 pi f d / c) (n_fine, n_d) as phi_l conj(phi_m) of a pair at d: a product, not an
-    # exponential of an argument of up to 1e4 rad (170 ns each: 1.4 s of a 10-coach prediction)
-    lags = phases[:, representative[:, 0]] * np.conj(phases[:, representative[:, 1]])
     x, xf, x_qs = np.log(coarse), np.log(fine), np.log(qs_frequency)
-    dynamic, quasi = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)
+    dynamic, quasi = _interpolated_spectra(x, xf, phases, representative, phase_qs, coherent, rest, x_qs, u_qs)
     # the same through every other coarse frequency (the ends kept): the interpolation's error
     # estimate (predict: level_error)
     every_other = np.unique(np.append(np.arange(0, coarse.size, 2), coarse.size - 1))
     every_other_qs = np.unique(np.append(np.arange(0, qs_frequency.size, 2), qs_frequency.size - 1))
     if every_other.size >= 2:
-        sparse = sum(_interpolated_spectra(x[every_other], xf, phases, lags, phase_qs, coherent[every_other],
+        sparse = sum(_interpolated_spectra(x[every_other], xf, phases, representative, phase_qs, coherent[every_other],
                                            rest[every_other], x_qs[every_other_qs], u_qs[every_other_qs]))
     else:
         sparse = dynamic + quasi
     # the dynamic part from the table through every other row (predict: level_error)
     coherent, rest = factors(D_coarser)
-    coarser_table = _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs)[0] + quasi
+    coarser_table = _interpolated_spectra(x, xf, phases, representative, phase_qs, coherent, rest, x_qs, u_qs)[0] + quasi
     timing["array_factor"] = time.perf_counter() - t0
     return _SpectraResult(fine, dynamic, quasi, timing, sparse, undamped_crossings.crossings(waves), coarser_table)
 
 
-def _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u_qs):
+def _interpolated_spectra(x, xf, phases, pairs, phase_qs, coherent, rest, x_qs, u_qs):
     """Dynamic and quasi-static P_w (n_y, n_fine) on the fine grid ln f = xf from the factors at
     the coarse ln f = x (the quasi-static S at ln f = x_qs): cubic (4-point Lagrange) in ln f
     through the coarse points around each fine one, one set of weights per point; the array
-    factor ``phases`` (n_fine, M) exact, and its products ``lags`` exp(i 2 pi f d / c) (n_fine,
-    n_d) at the distinct axle distances d, over which ``rest`` (n_c, n_y, n_d) is summed."""
+    factor ``phases`` (n_fine, M) exact, and its lags exp(i 2 pi f d / c) at the distinct axle
+    distances d, over which ``rest`` (n_c, n_y, n_d) is summed, as phi_l conj(phi_m) of the
+    pair (l, m) of each d (``pairs``, (n_d, 2)): a product, not an exponential of an argument
+    of up to 1e4 rad (170 ns each: 1.4 s of a 10-coach prediction); formed for one stencil's
+    fine points at a time (for 30 coaches all of them at once, 20k points x 1061 lags, were
+    370 MB and 5-6 s of memory traffic)."""
     first, weights = _lagrange_stencils(x, xf)
     first_qs, weights_qs = _lagrange_stencils(x_qs, xf)
     n_y = u_qs.shape[1]
@@ -770,7 +800,8 @@ def _interpolated_spectra(x, xf, phases, lags, phase_qs, coherent, rest, x_qs, u
         rows = slice(first[begin], first[begin] + p)
         w = weights[begin:end, :, None]                                            # (n_g, p, 1)
         q = phases[begin:end] @ coherent[rows].reshape(p * n_y, -1).T              # (n_g, p n_y)
-        r = lags[begin:end] @ rest[rows].reshape(p * n_y, -1).T
+        lags = phases[begin:end, pairs[:, 0]] * np.conj(phases[begin:end, pairs[:, 1]])
+        r = lags @ rest[rows].reshape(p * n_y, -1).T
         coherent_sum[begin:end] = np.sum(w * q.reshape(-1, p, n_y), axis=1)
         forms[begin:end] = np.sum(w * r.real.reshape(-1, p, n_y), axis=1)
     dynamic = (np.abs(coherent_sum) ** 2 + forms).T
@@ -910,9 +941,22 @@ def _engine_progress(task):
         _core.set_progress_callback(previous)
 
 
-def _in_threads(work, count: int, threads: int, shown) -> list:
+def _frequency_groups(sizes, nodes: int) -> list:
+    """Consecutive indices of ``sizes`` (nodes per observation frequency) in groups of about
+    ``nodes`` nodes (each at least one frequency)."""
+    groups, current, total = [], [], 0
+    for i, size in enumerate(sizes):
+        if current and total + size > nodes:
+            groups.append(current)
+            current, total = [], 0
+        current.append(i)
+        total += size
+    return groups + ([current] if current else [])
+
+
+def _in_threads(work, count: int, threads: int, shown, units=None) -> list:
     """[work(i) for i in range(count)], on ``threads`` threads (the engine releases the GIL),
-    one unit of ``shown`` each.
+    one unit of ``shown`` each (or ``units[i]``).
 
     Ctrl-C reaches the main thread only, here waiting for the results: the queued items are
     then cancelled and the running ones stopped at their next check in the engine
@@ -922,14 +966,14 @@ def _in_threads(work, count: int, threads: int, shown) -> list:
         results = []
         for i in range(count):
             results.append(work(i))
-            shown.advance()
+            shown.advance(1 if units is None else units[i])
         return results
     pool = ThreadPoolExecutor(max_workers=threads)
     try:
         results = []
-        for result in pool.map(work, range(count)):
+        for i, result in enumerate(pool.map(work, range(count))):
             results.append(result)
-            shown.advance()
+            shown.advance(1 if units is None else units[i])
         return results
     except BaseException:
         pool.shutdown(wait=False, cancel_futures=True)
@@ -958,9 +1002,10 @@ def _lagrange_stencils(x, xf):
 
 
 def _coherent_part(D):
-    """D_lm (n_c, n_y, M, M) = q_l conj(q_m) + R_lm: q the dominant eigenvector of each D
-    scaled by the root of its eigenvalue, its phase carried over from one coarse frequency to
-    the next (q_k^H q_k+1 real and positive), so that q varies smoothly; R the rest.
+    """q (n_c, n_y, M) of D_lm (n_c, n_y, M, M) = q_l conj(q_m) + R_lm: q the dominant
+    eigenvector of each D scaled by the root of its eigenvalue, its phase carried over from
+    one coarse frequency to the next (q_k^H q_k+1 real and positive), so that q varies
+    smoothly; R the rest.
 
     Why. The forces of a vehicle's axles are nearly coherent (|D_lm| / sqrt(D_ll D_mm) ~ 0.99
     for a Mk 3) and the array factor cancels their sum at its nulls (the bogie wheelbase:
@@ -979,8 +1024,7 @@ def _coherent_part(D):
             if overlap != 0:
                 q[k] *= np.conj(overlap) / abs(overlap)
         coherent[:, iy] = q
-    rest = D - coherent[..., :, None] * np.conj(coherent[..., None, :])
-    return coherent, rest
+    return coherent
 
 
 def _check_bands(bands) -> ThirdOctaveBands:

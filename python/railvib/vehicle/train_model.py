@@ -38,6 +38,7 @@ from ..checks import finite_array, finite_number
 from ..conventions import TWO_PI
 from ..track.track_ground import TrackGround
 from .train import Train
+from .observation_forces import ObservationForces
 from .vehicle import ENGINE_SOLVE_ORDER, solve_batched
 
 if TYPE_CHECKING:  # annotations only
@@ -233,27 +234,33 @@ class TrainModel:
         rows): also the same forces read from those rows alone, returned as (Q~, Q~ coarser),
         the prediction's estimate of the table's error. Up to ENGINE_SOLVE_ORDER axles both
         are assembled and solved node by node in the engine, in one call
-        (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``); for longer trains the
-        engine assembles C and LAPACK's blocked kernels solve the batch (at 40 x 40 and up
-        they run several times faster than the engine's elimination).
+        (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``); for longer trains C^-T is
+        interpolated from its inverses on a grid of excitation frequencies
+        (:mod:`railvib.vehicle.observation_forces`).
         """
-        arguments = self._coupling_arguments(omega, speed, table_frequency, table_values, table_breaks)
-        beta = np.ascontiguousarray(wavenumber, dtype=float)
-        tables = [(arguments["table_frequency"], arguments["table"])]
+        forces = self.observation_force_rule(speed, table_frequency, table_values, table_breaks,
+                                             coarser_rows).at(omega, wavenumber)
+        return forces[0] if coarser_rows is None else tuple(forces)
+
+    def observation_force_rule(self, speed: float, table_frequency: ArrayLike, table_values: ArrayLike,
+                               table_breaks: ArrayLike = (), coarser_rows: Optional[ArrayLike] = None
+                               ) -> ObservationForces:
+        """What :meth:`observation_forces` shares between nodes, for evaluating it at many:
+        ``rule.at(omega, wavenumber)`` gives [Q~] or [Q~, Q~ coarser] (see
+        :mod:`railvib.vehicle.observation_forces`: exact node by node up to
+        ENGINE_SOLVE_ORDER axles, from interpolated inverses of C for longer trains, built
+        here once)."""
+        frequency = np.ascontiguousarray(table_frequency, dtype=float)
+        values = np.ascontiguousarray(table_values, dtype=complex)
+        tables = [(frequency, values)]
         if coarser_rows is not None:
             rows = np.asarray(coarser_rows)
-            tables.append((np.ascontiguousarray(tables[0][0][rows]), np.ascontiguousarray(tables[0][1][rows])))
-        if self._positions.size <= ENGINE_SOLVE_ORDER:
-            if coarser_rows is None:
-                return _core.observation_forces(wavenumber=beta, **arguments)
-            return _core.observation_forces(wavenumber=beta, coarser_frequency=tables[1][0],
-                                            coarser_table=tables[1][1], **arguments)
-        e = np.exp(-1j * beta[:, None] * self._positions[None, :])
-        forces = []
-        for frequency, values in tables:
-            coupling, _ = _core.coupling_matrices(**dict(arguments, table_frequency=frequency, table=values))
-            forces.append(-np.conj(e) * _solve(np.swapaxes(coupling, 1, 2), e))
-        return forces[0] if coarser_rows is None else tuple(forces)
+            tables.append((np.ascontiguousarray(frequency[rows]), np.ascontiguousarray(values[rows])))
+        breaks = np.ascontiguousarray(table_breaks, dtype=float).reshape(-1)
+
+        def arguments_at(omega, table_frequency, table):
+            return self._coupling_arguments(omega, speed, table_frequency, table, breaks)
+        return ObservationForces(arguments_at, self._positions, tables, breaks)
 
     def _coupling_arguments(self, omega, speed, table_frequency, table_values, table_breaks=()) -> dict:
         """What the engine assembles C from: the vehicles' receptance blocks, the contact
