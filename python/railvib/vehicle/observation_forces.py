@@ -29,10 +29,13 @@ are themselves a cubic in ln f between the table's rows; its inverse is as smoot
 C is far from singular, which the damping of the track and the suspensions ensures, and
 nothing in C^-1 turns faster than the rail receptances the table already follows (at 40
 rows per decade). The fast phases along the train are in e* and in the array factor, both
-exact. On SUBDIVISIONS points per interval the interpolated inverse is within ~1e-5 dB
-of the exact solves for 10-coach trains (tests/test_observation_forces.py), far below
-the rail table's own error, which ``level_error`` estimates (from the same inverses built
-from every other row of the table).
+exact. The stencil keeps to one interval of the rail table: inside it C is analytic (the
+rail receptances one cubic in ln f), across a row it has the kink of the piecewise cubic
+(see :func:`_stencils`). On SUBDIVISIONS points per interval Q~ is within 1e-4 of max |Q~|
+of the exact solves, falling as h^4 (tests/test_observation_forces.py), and the band levels
+of 7- and 10-coach Mk 3 trains within 8e-4 dB of them (25, 60 and 83 m/s, 5-20 m, 1-100 Hz):
+far below the rail table's own error, which ``level_error`` estimates from the forces of
+every other row of the table (their inverses on a grid of their own).
 """
 
 from __future__ import annotations
@@ -46,8 +49,10 @@ from .. import _core
 from .vehicle import ENGINE_SOLVE_ORDER
 
 #: Grid points of the inverse table per interval of the rail-receptance table (trains of more
-#: than ENGINE_SOLVE_ORDER axles). 4: the 10-coach Mk 3 levels within 1e-5 dB of the exact
-#: node-by-node solves at 25, 60 and 83 m/s (2: 1e-4 dB); 112 table rows make ~450 inverses.
+#: than ENGINE_SOLVE_ORDER axles), >= 3 (a stencil of 4 in one interval). 4: the levels of a
+#: 7-coach Mk 3 at 83 m/s within 6e-4 dB of the exact node-by-node solves (3: 1.3e-3, 6:
+#: 3e-5 dB); the 112 rows of a 1-100 Hz prediction make 445 inverses (and 223 for the
+#: coarser rows), 0.5 s of the 30-coach prediction.
 SUBDIVISIONS = 4
 
 #: Nodes per matrix product at most (memory: a group's stencil rows times M complex numbers).
