@@ -152,50 +152,49 @@ void register_vehicle(py::module_& m) {
       "Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)");
 
   m.def(
-      "observation_forces",
-      [](const RealArray& omega, const RealArray& wavenumber, Real speed, const RealArray& positions,
-         const IndexArray& distance_index, const RealArray& contact_compliance,
-         const std::vector<std::pair<std::size_t, ComplexArray>>& blocks, const RealArray& table_frequency,
-         const ComplexArray& table, const RealArray& table_breaks, const std::optional<RealArray>& coarser_frequency,
-         const std::optional<ComplexArray>& coarser_table) -> py::object {
-        const Coupling k = read_coupling(omega, speed, positions, distance_index, contact_compliance, blocks,
-                                         table_frequency, table, table_breaks);
-        const std::size_t n = k.n, M = k.M;
-        if (length_of(wavenumber, "wavenumber") != n)
-          throw std::invalid_argument("wavenumber must have one value per excitation frequency");
-        if (coarser_frequency.has_value() != coarser_table.has_value())
-          throw std::invalid_argument("coarser_frequency and coarser_table go together");
-        std::optional<railvib::vehicle::RailTable> coarser;
-        if (coarser_table) {
-          coarser = read_table(*coarser_frequency, *coarser_table, table_breaks);
-          if (coarser->distances != k.rail.distances)
-            throw std::invalid_argument("coarser_table must have the table's distances");
-        }
-        const auto shape = std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)};
-        py::array_t<Complex> Q(shape), Q_coarser(coarser ? shape : std::vector<py::ssize_t>{0, 0});
-        Complex* q_out = Q.mutable_data();
-        Complex* qc_out = Q_coarser.mutable_data();
+      "interpolated_observation_forces",
+      [](const ComplexArray& inverses, const IndexArray& first, const RealArray& weights, const RealArray& omega,
+         const RealArray& wavenumber, const RealArray& positions) {
+        if (inverses.ndim() != 3 || inverses.shape(1) != inverses.shape(2))
+          throw std::invalid_argument("inverses must be (n_grid, M, M)");
+        const std::size_t grid = static_cast<std::size_t>(inverses.shape(0));
+        const std::size_t M = length_of(positions, "positions");
+        if (static_cast<std::size_t>(inverses.shape(1)) != M)
+          throw std::invalid_argument("inverses must be M x M, M the number of positions");
+        const std::size_t n = length_of(omega, "omega");
+        if (length_of(wavenumber, "wavenumber") != n || length_of(first, "first") != n)
+          throw std::invalid_argument("omega, wavenumber and first must have one value per node");
+        if (weights.ndim() != 2 || static_cast<std::size_t>(weights.shape(0)) != n || weights.shape(1) != 4)
+          throw std::invalid_argument("weights must be (n, 4)");
+        const std::int64_t* at = first.data();
         const Real* w = omega.data();
         const Real* beta = wavenumber.data();
+        for (std::size_t i = 0; i < n; ++i) {
+          if (at[i] < 0 || static_cast<std::size_t>(at[i]) + 4 > grid)
+            throw std::invalid_argument("first must leave four rows of inverses from each");
+          if (!(std::isfinite(w[i]) && w[i] != 0.0)) throw std::invalid_argument("omega must be finite and non-zero");
+          if (!std::isfinite(beta[i])) throw std::invalid_argument("wavenumber must be finite");
+        }
+        py::array_t<Complex> Q(std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
+        Complex* out = Q.mutable_data();
+        const Complex* inverse = inverses.data();
+        const Real* weight = weights.data();
+        const Real* a = positions.data();
         {
           py::gil_scoped_release release;
-          railvib::vehicle::ObservationWorkspace work;
-          for (std::size_t i = 0; i < n; ++i) {
-            if (!std::isfinite(beta[i])) throw std::invalid_argument("wavenumber must be finite");
-            railvib::vehicle::observation_forces(k.train, k.rail, coarser ? &*coarser : nullptr, w, beta, i,
-                                                 q_out + i * M, coarser ? qc_out + i * M : nullptr, work);
-          }
+          std::vector<Complex> star(M);
+          for (std::size_t i = 0; i < n; ++i)
+            railvib::vehicle::interpolated_observation_forces(inverse, M, static_cast<std::size_t>(at[i]),
+                                                              weight + 4 * i, beta[i], w[i] < 0.0, a, out + i * M,
+                                                              star.data());
         }
-        if (!coarser) return Q;
-        return py::make_tuple(Q, Q_coarser);
+        return Q;
       },
-      py::arg("omega"), py::arg("wavenumber"), py::arg("speed"), py::arg("positions"), py::arg("distance_index"),
-      py::arg("contact_compliance"), py::arg("blocks"), py::arg("table_frequency"), py::arg("table"),
-      py::arg("table_breaks") = RealArray(0), py::arg("coarser_frequency") = py::none(),
-      py::arg("coarser_table") = py::none(),
-      "Q~ (n_omega, M) = -conj(e*) o C^-T e*, e*_l = exp(-i beta*_i a_l), C as coupling_matrices at omega_i "
-      "(the forces as the ground at a fixed point sees them); with coarser_frequency and coarser_table (rows of "
-      "the table) also the same forces read from that table: (Q~, Q~_coarser), one factorisation per node");
+      py::arg("inverses"), py::arg("first"), py::arg("weights"), py::arg("omega"), py::arg("wavenumber"),
+      py::arg("positions"),
+      "Q~ (n, M) = -conj(e*) o C^-T e*, e*_l = exp(-i beta*_i a_l), C^-T(|omega_i|) = sum_a weights[i, a] "
+      "inverses[first[i] + a]^T (C^-1 on a grid), conjugated for omega_i < 0: the forces as the ground at a fixed "
+      "point sees them");
 
   m.def(
       "solve",

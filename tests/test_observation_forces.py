@@ -1,10 +1,11 @@
-"""The observation forces of long trains from interpolated inverses of the coupling matrix.
+"""The observation forces from interpolated inverses of the coupling matrix.
 
-Beyond ENGINE_SOLVE_ORDER axles, C(Omega)^-T is interpolated (cubic in ln f within each
-interval of the rail-receptance table) from its inverses on SUBDIVISIONS points per interval,
-instead of solving C at every node (railvib.vehicle.observation_forces). Checked here
-against the exact solves of the same C: exact at the grid's own points, converging at
-fourth order between them, with the table's breaks, and in the band levels.
+C(Omega)^-T is interpolated (cubic in ln f within each interval of the rail-receptance
+table) from its inverses on SUBDIVISIONS points per interval, instead of solving C at every
+node (railvib.vehicle.observation_forces). Checked here against the exact solves of the same
+C: exact at the grid's own points, converging at fourth order between them, with the
+table's breaks, the engine's node-by-node rule against the matrix products of long trains,
+and in the band levels.
 """
 
 import warnings
@@ -16,7 +17,6 @@ import railvib as rv
 from railvib import _core
 from railvib.prediction.undamped_crossings import bracketed_rows
 from railvib.vehicle import observation_forces
-from railvib.vehicle.vehicle import ENGINE_SOLVE_ORDER
 
 WINKLER = rv.WinklerFoundation(stiffness=1.0e8, damping=2.0e5)
 SPEED = 40.0
@@ -32,7 +32,7 @@ def table():
     """A 7-coach train (28 axles) and its rail table at 40 rows per decade, 2-200 Hz, as the
     prediction makes it."""
     model = long_train()
-    assert model.axle_positions.size > ENGINE_SOLVE_ORDER
+    assert model.axle_positions.size > observation_forces.ENGINE_AXLES
     frequency = np.geomspace(2.0, 200.0, 81)
     return model, frequency, model.rail_receptance_table(frequency, SPEED)
 
@@ -54,7 +54,6 @@ def nodes(frequency_range, count, seed=1):
 
 def relative_error(model, omega, beta_star, frequency, values, breaks=()):
     rule = model.observation_force_rule(SPEED, frequency, values, breaks)
-    assert not rule.exact
     reference = exact(model, omega, beta_star, frequency, values, breaks)
     return np.abs(rule.at(omega, beta_star)[0] - reference).max() / np.abs(reference).max()
 
@@ -110,11 +109,23 @@ def test_each_stencil_keeps_to_its_piece_between_breaks(table):
                            other.at(omega[~below], beta_star[~below])[0])
 
 
-def test_short_trains_are_solved_at_every_node(table):
-    model = long_train(coaches=1)
-    _, frequency, _ = table
+@pytest.mark.parametrize("coaches", [1, 4])
+def test_the_engine_and_the_matrix_products_agree(coaches, monkeypatch):
+    # a few vehicles node by node in the engine, long trains by matrix products (BLAS): the
+    # same sums in another order, rounding only (measured ~1e-15 of max |Q~|); one coach (4
+    # axles) and four (16, ENGINE_AXLES) both ways, against the exact solves too
+    model = long_train(coaches)
+    assert model.axle_positions.size <= observation_forces.ENGINE_AXLES
+    frequency = np.geomspace(2.0, 200.0, 81)
     values = model.rail_receptance_table(frequency, SPEED)
-    assert model.observation_force_rule(SPEED, frequency, values).exact
+    omega, beta_star = nodes((2.0, 200.0), 500, seed=3)
+    engine = model.observation_force_rule(SPEED, frequency, values).at(omega, beta_star)[0]
+    monkeypatch.setattr(observation_forces, "ENGINE_AXLES", 0)
+    products = model.observation_force_rule(SPEED, frequency, values).at(omega, beta_star)[0]
+    scale = np.abs(engine).max()
+    assert np.abs(engine - products).max() < 1e-12 * scale
+    reference = exact(model, omega, beta_star, frequency, values)
+    assert np.abs(engine - reference).max() < 3e-4 * scale       # as the long train's, above
 
 
 def test_long_train_levels_converge_with_the_inverse_grid(monkeypatch):

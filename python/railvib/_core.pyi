@@ -266,23 +266,15 @@ def reduced_forces(
 ) -> NDArray[numpy.complex128]:
     """Q (n_omega, M) = -e o C^-1 conj(e), C and e as coupling_matrices (the reduced wheel-rail forces)"""
 
-def observation_forces(
+def interpolated_observation_forces(
+    inverses: ArrayLike,
+    first: ArrayLike,
+    weights: ArrayLike,
     omega: ArrayLike,
     wavenumber: ArrayLike,
-    speed: float,
     positions: ArrayLike,
-    distance_index: ArrayLike,
-    contact_compliance: ArrayLike,
-    blocks: Sequence[tuple[int, ArrayLike]],
-    table_frequency: ArrayLike,
-    table: ArrayLike,
-    table_breaks: ArrayLike = ...,
-    coarser_frequency: Optional[ArrayLike] = None,
-    coarser_table: Optional[ArrayLike] = None,
-) -> Union[NDArray[numpy.complex128], tuple[NDArray[numpy.complex128], NDArray[numpy.complex128]]]:
-    """Q~ (n_omega, M) = -conj(e*) o C^-T e*, e*_l = exp(-i beta*_i a_l) at the wavenumbers beta*_i [rad/m], C as
-    coupling_matrices at omega_i; with coarser_frequency and coarser_table (rows of the table, the same breaks)
-    also the forces read from that table, returned as (Q~, Q~_coarser): one factorisation per node"""
+) -> NDArray[numpy.complex128]:
+    """Q~ (n, M) = -conj(e*) o C^-T e*, e*_l = exp(-i beta*_i a_l), C^-T(|omega_i|) = sum_a weights[i, a] inverses[first[i] + a]^T (C^-1 on a grid), conjugated for omega_i < 0: the forces as the ground at a fixed point sees them"""
 
 def solve(matrices: ArrayLike, rhs: ArrayLike) -> NDArray[numpy.complex128]:
     """X (n, N, K) solving matrices[i] X[i] = rhs[i] (partial pivoting; small N, where a batched LAPACK call pays more per matrix than for the arithmetic)"""

@@ -147,9 +147,11 @@ TEST(several_axles_match_a_direct_solve) {
   CHECK_THROWS(reduced_forces(train, rail, &zero, 1, c, Q));
 }
 
-TEST(observation_forces_solve_the_transposed_system_for_both_tables) {
-  // Q~ = -conj(e*) o C^-T e* at one node, the coarser table's forces alike, against Eigen's LU
-  // of C assembled by coupling_matrix: three axles, two vehicles (as the direct-solve test).
+TEST(interpolated_observation_forces_apply_the_weighted_inverses) {
+  // Q~ = -conj(e*) o C^-T e* from inverses of C on a grid: with the weights of one row, the
+  // forces of that row's C solved directly (Eigen's LU of C^T); with two rows weighted, the
+  // weighted sum of theirs (the rule is linear in the inverses); at -Omega the conjugate rule
+  // (C(-Omega) = conj C(Omega)). Three axles, two vehicles, as the direct-solve test.
   const std::vector<Real> a{9.3, 6.7, -4.0};
   std::vector<std::size_t> index(9);
   std::vector<Complex> table(3 * 9);
@@ -157,32 +159,45 @@ TEST(observation_forces_solve_the_transposed_system_for_both_tables) {
     for (std::size_t k = 0; k < 3; ++k) {
       const Real d = a[l] - a[k];
       index[l * 3 + k] = l * 3 + k;
-      for (std::size_t r = 0; r < 3; ++r)  // three rows that differ: the two tables differ at 17 Hz
+      for (std::size_t r = 0; r < 3; ++r)
         table[r * 9 + l * 3 + k] = Complex(1e-9 / (1.0 + std::abs(d)), -2e-10 * std::cos(d + r));
     }
   RailTable rail{{std::log(0.5), std::log(20.0), std::log(500.0)}, table.data(), 9};
-  std::vector<Complex> ends(table.begin(), table.begin() + 9);
-  ends.insert(ends.end(), table.begin() + 18, table.end());
-  RailTable coarser{{std::log(0.5), std::log(500.0)}, ends.data(), 9};
-  std::vector<Complex> first{Complex(-1e-9, 1e-10), Complex(2e-10, 0.0), Complex(2e-10, 0.0), Complex(-1.5e-9, 3e-10)};
-  std::vector<Complex> second{Complex(5e-10, -2e-10)};
-  TrainLayout train{a, index, {1 / 2.1e9, 1 / 2.1e9, 0.0}, {{0, 2, first.data()}, {2, 1, second.data()}}};
-  const Real omega = 2 * pi * 17.0, beta = 0.41, c = 50.0;
-  Complex Q[3], Qc[3];
-  ObservationWorkspace work;
-  observation_forces(train, rail, &coarser, &omega, &beta, 0, Q, Qc, work);
-  for (const auto& [table_of, forces] : {std::pair{&rail, Q}, std::pair{&coarser, Qc}}) {
-    Eigen::Matrix3cd C;
-    Eigen::Vector3cd e, star;
-    coupling_matrix(train, *table_of, &omega, 0, c, C, e);
-    for (int l = 0; l < 3; ++l) star(l) = std::polar(1.0, -beta * a[static_cast<std::size_t>(l)]);
-    const Eigen::Vector3cd x = C.transpose().partialPivLu().solve(star);
-    // two eliminations of a well-conditioned 3 x 3: rounding, 1e-12 of |Q~| ~ 1e9
-    for (int l = 0; l < 3; ++l) CHECK_NEAR(forces[l], -std::conj(star(l)) * x(l), 1e-12 * std::abs(x(l)));
+  const Real grid[4] = {2 * pi * 3.0, 2 * pi * 17.0, 2 * pi * 40.0, 2 * pi * 90.0};
+  std::vector<Complex> first(4 * 4), second(4);
+  for (int g = 0; g < 4; ++g) {  // vehicle receptances at each grid point: any values do
+    for (int j = 0; j < 4; ++j) first[g * 4 + j] = Complex(-1e-9 / (1 + g), 1e-10 * (j + 1));
+    second[g] = Complex(5e-10, -2e-10 * g);
   }
-  CHECK(std::abs(Q[0] - Qc[0]) > 1e-3 * std::abs(Q[0]));  // the two tables did differ
-  // without the coarser table: the same first forces
-  Complex again[3];
-  observation_forces(train, rail, nullptr, &omega, &beta, 0, again, nullptr, work);
-  for (int l = 0; l < 3; ++l) CHECK(again[l] == Q[l]);
+  TrainLayout train{a, index, {1 / 2.1e9, 1 / 2.1e9, 0.0}, {{0, 2, first.data()}, {2, 1, second.data()}}};
+  std::vector<Complex> inverses(4 * 9);
+  std::vector<Eigen::Matrix3cd> C(4);
+  for (std::size_t g = 0; g < 4; ++g) {
+    Eigen::Vector3cd e;
+    coupling_matrix(train, rail, grid, g, 50.0, C[g], e);
+    Eigen::Map<Eigen::Matrix<Complex, 3, 3, Eigen::RowMajor>>(inverses.data() + 9 * g) = C[g].inverse();
+  }
+  const Real beta = 0.41;
+  Eigen::Vector3cd star;
+  for (int l = 0; l < 3; ++l) star(l) = std::polar(1.0, -beta * a[static_cast<std::size_t>(l)]);
+  const auto direct = [&](const Eigen::Matrix3cd& A, const Eigen::Vector3cd& v) {
+    const Eigen::Vector3cd x = A.transpose().partialPivLu().solve(v);
+    Eigen::Vector3cd q;
+    for (int l = 0; l < 3; ++l) q(l) = -std::conj(star(l)) * x(l);
+    return q;
+  };
+  Complex Q[3], scratch[3];
+  const Real one_row[4] = {0.0, 1.0, 0.0, 0.0};
+  interpolated_observation_forces(inverses.data(), 3, 0, one_row, beta, false, a.data(), Q, scratch);
+  const Eigen::Vector3cd at_17 = direct(C[1], star);
+  // an inverse against a solve of a well-conditioned 3 x 3: rounding, 1e-12 of |Q~|
+  for (int l = 0; l < 3; ++l) CHECK_NEAR(Q[l], at_17(l), 1e-12 * std::abs(at_17(l)));
+  const Real two_rows[4] = {0.3, 0.0, 0.7, 0.0};
+  interpolated_observation_forces(inverses.data(), 3, 0, two_rows, beta, false, a.data(), Q, scratch);
+  const Eigen::Vector3cd mixed = 0.3 * direct(C[0], star) + 0.7 * direct(C[2], star);
+  for (int l = 0; l < 3; ++l) CHECK_NEAR(Q[l], mixed(l), 1e-12 * std::abs(mixed(l)));
+  // Omega < 0: C(-Omega) = conj C(Omega), e* unchanged
+  interpolated_observation_forces(inverses.data(), 3, 1, one_row, beta, true, a.data(), Q, scratch);
+  const Eigen::Vector3cd at_minus_40 = direct(C[2].conjugate(), star);
+  for (int l = 0; l < 3; ++l) CHECK_NEAR(Q[l], at_minus_40(l), 1e-12 * std::abs(at_minus_40(l)));
 }

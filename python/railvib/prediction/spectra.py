@@ -32,10 +32,12 @@ How the integral is evaluated (all choices automatic, each checked by refinement
    exp(-i beta a) keep, in their coupling terms, exp(i Omega (a_k - a_l) / c), which turns
    once per c / |a_k - a_l| Hz: 1.3 Hz at 25 m/s across a Mk 3. On the slab, whose waves carry
    the coupling 16-19 m, D interpolated from 8 points per band was 0.2 dB off at 50 Hz, 5 m.)
-   Solved exactly at every quadrature node from the exact train receptance and phases, with
-   the rail receptances at the distinct axle distances interpolated from ONE table on a
-   logarithmic grid of positive excitation frequencies (``force_points_per_decade``; negative
-   Omega by conjugation). That table is the only call on the moving-load engine. Where a
+   The rail receptances at the distinct axle distances come from ONE table on a logarithmic
+   grid of positive excitation frequencies (``force_points_per_decade``; negative Omega by
+   conjugation), interpolated cubic in ln f; that table is the only call on the moving-load
+   engine. C(Omega) is inverted on the table's rows cut in four, and C^-T interpolated from
+   those inverses at every node (:mod:`railvib.vehicle.observation_forces`; within 8e-4 dB
+   of solving C at every node, at a fraction of the cost); the phases e* exact. Where a
    track-ground wave is undamped (it crosses the real wavenumber axis at f_u, +-beta_u: a
    real zero of K_R), the moving-load lines meet it at Omega*/2pi = |f_u +- c beta_u / 2pi|
    and w_R jumps there (by the pole's wave; on either side it is analytic): the table is cut

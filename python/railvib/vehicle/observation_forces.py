@@ -8,20 +8,18 @@ harmonic (:meth:`railvib.TrainModel.observation_forces`)
 
 C = Sigma_T + Sigma_R + diag(1/k_H) the M x M coupling matrix of paper Eq. 22, its rail
 receptances Sigma_R interpolated (cubic in ln f) from one table at the distinct axle
-distances. :class:`ObservationForces` holds what every node shares (the table, the train)
-and evaluates Q~ at any set of nodes, in one of two ways:
+distances. C depends on Omega only, and so does its inverse: :class:`ObservationForces`
+inverts C on a grid of excitation frequencies (the rail table's rows, each interval cut in
+SUBDIVISIONS, as many again for the coarser rows of the error estimate) and at a node
+interpolates C^-T by the 4-point Lagrange rule in ln f and applies it to e*: 4 M^2 products.
+Up to ENGINE_AXLES the engine does that node by node
+(``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``); for longer trains the nodes that
+share a stencil are one matrix product (BLAS).
 
-- up to ENGINE_SOLVE_ORDER axles (a few vehicles), exactly at every node: C assembled and
-  solved node by node in the engine (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``);
-- for longer trains, from a table of the inverses C^-1 on a grid of excitation frequencies
-  (the rail table's rows, each interval cut in SUBDIVISIONS): C^-T(Omega) is interpolated
-  like Sigma_R, by the 4-point Lagrange rule in ln f within each piece between the table's
-  breaks, and applied to e*. The exact solves cost two dense M x M factorisations per node
-  (one more for the table's error estimate), ~20 us at 40 axles and ~245 us at 120 with
-  LAPACK: 1.8 s and 22 s of a 10- and a 30-coach prediction, with as much again to assemble
-  the matrices. Here a node costs the 4 M^2 products of its stencil, done as one matrix
-  product (BLAS) for all the nodes that share a stencil, and the inverses ~ 4 x 112 dense
-  inversions in all.
+Solving C at every node instead costs a dense factorisation per node and table: for one Mk 3
+coach 0.21 s of a 0.73 s prediction (with the vehicles' receptances at every node), now
+0.04 s; ~20 us at 40 axles and ~245 us at 120 with LAPACK, with as much again to assemble C:
+a 10-coach prediction 3.9 s and a 30-coach one 49 s, now 1.6 s and 9-15 s.
 
 Why the inverse can be interpolated. C(Omega) varies with Omega through the vehicles'
 receptances (damped modes), the contact springs (constant) and the rail receptances, which
@@ -33,7 +31,7 @@ exact. The stencil keeps to one interval of the rail table: inside it C is analy
 rail receptances one cubic in ln f), across a row it has the kink of the piecewise cubic
 (see :func:`_stencils`). On SUBDIVISIONS points per interval Q~ is within 1e-4 of max |Q~|
 of the exact solves, falling as h^4 (tests/test_observation_forces.py), and the band levels
-of 7- and 10-coach Mk 3 trains within 8e-4 dB of them (25, 60 and 83 m/s, 5-20 m, 1-100 Hz):
+within 8e-4 dB of them for 1, 7 and 10 Mk 3 coaches (25, 60 and 83 m/s, 5-20 m, 1-100 Hz):
 far below the rail table's own error, which ``level_error`` estimates from the forces of
 every other row of the table (their inverses on a grid of their own).
 """
@@ -46,17 +44,20 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
-from .vehicle import ENGINE_SOLVE_ORDER
 
-#: Grid points of the inverse table per interval of the rail-receptance table (trains of more
-#: than ENGINE_SOLVE_ORDER axles), >= 3 (a stencil of 4 in one interval). 4: the levels of a
+#: Up to this many axles the engine applies the interpolated inverses node by node (4 M^2
+#: products each); beyond, one matrix product per stencil (BLAS) costs less than the engine's
+#: loop: 4096 nodes, 1-6 Mk 3 coaches, engine against BLAS: 0.7/2.8, 2.2/4.8, 7.4/7.7,
+#: 16.3/11.0 ms at 4, 8, 16 and 24 axles (40: 39/19 ms).
+ENGINE_AXLES = 16
+
+#: Grid points of the inverse table per interval of the rail-receptance table, >= 3 (a
+#: stencil of 4 in one interval). 4: the levels of a
 #: 7-coach Mk 3 at 83 m/s within 6e-4 dB of the exact node-by-node solves (3: 1.3e-3, 6:
 #: 3e-5 dB); the 112 rows of a 1-100 Hz prediction make 445 inverses (and 223 for the
 #: coarser rows), 0.5 s of the 30-coach prediction.
 SUBDIVISIONS = 4
 
-#: Nodes per matrix product at most (memory: a group's stencil rows times M complex numbers).
-GROUP_NODES = 2048
 
 
 class ObservationForces:
@@ -68,24 +69,16 @@ class ObservationForces:
     """
 
     def __init__(self, arguments_at, positions: np.ndarray, tables: list, breaks: np.ndarray):
-        # arguments_at(omega, table_frequency, table): the engine's arguments at omega
+        # arguments_at(omega, table_frequency, table): the engine's arguments at omega.
+        # Each table its own grid (the coarser rows' forces are those a call on them alone
+        # would give, to the bit): (ln f, pieces, inverses) per table
         self._arguments_at = arguments_at
         self._positions = positions
-        self._tables = tables
         self._breaks = breaks
-        self._exact = positions.size <= ENGINE_SOLVE_ORDER
-        if not self._exact:
-            # each table its own grid (the coarser rows' forces are those a call on them alone
-            # would give, to the bit): (ln f, pieces, inverses) per table
-            self._inverse_tables = []
-            for frequency, values in tables:
-                log_grid, pieces = _inverse_grid(frequency, breaks)
-                self._inverse_tables.append((log_grid, pieces, self._inverses_at(log_grid, frequency, values)))
-
-    @property
-    def exact(self) -> bool:
-        """True if C is solved at every node (short trains), False if its inverse is interpolated."""
-        return self._exact
+        self._inverse_tables = []
+        for frequency, values in tables:
+            log_grid, pieces = _inverse_grid(frequency, breaks)
+            self._inverse_tables.append((log_grid, pieces, self._inverses_at(log_grid, frequency, values)))
 
     def _inverses_at(self, log_grid, table_frequency, table) -> np.ndarray:
         """C^-1 at the grid frequencies, (n_grid + 3, M, M): three zero matrices after the last,
@@ -100,37 +93,46 @@ class ObservationForces:
     def at(self, omega: ArrayLike, wavenumber: ArrayLike) -> list:
         omega = np.ascontiguousarray(omega, dtype=float)
         beta = np.ascontiguousarray(wavenumber, dtype=float)
-        if self._exact:
-            arguments = self._arguments_at(omega, *self._tables[0])
-            if len(self._tables) == 1:
-                return [_core.observation_forces(wavenumber=beta, **arguments)]
-            return list(_core.observation_forces(wavenumber=beta, coarser_frequency=self._tables[1][0],
-                                                 coarser_table=self._tables[1][1], **arguments))
         if not np.all(np.isfinite(omega) & (omega != 0.0)):
             raise ValueError("excitation frequencies must be finite and non-zero")
-        e = np.exp(-1j * beta[:, None] * self._positions[None, :])            # e*, (n, M)
-        negative = omega < 0
-        # C(-|Omega|) = conj C(|Omega|): C^-T(Omega) e* = conj(C(|Omega|)^-T conj(e*))
-        v = np.where(negative[:, None], np.conj(e), e)
+        if not np.all(np.isfinite(beta)) or beta.shape != omega.shape:
+            raise ValueError("wavenumber must be finite, one per excitation frequency")
         forces = []
-        M = self._positions.size
+        engine = self._positions.size <= ENGINE_AXLES
+        e = None if engine else np.exp(-1j * beta[:, None] * self._positions[None, :])     # e*, (n, M)
         for log_grid, pieces, inverses in self._inverse_tables:
             first, weights = _stencils(log_grid, pieces, self._breaks, np.abs(omega) / (2.0 * np.pi))
-            out = np.empty_like(e)
-            order = np.argsort(first, kind="stable")
-            starts = np.flatnonzero(np.r_[True, np.diff(first[order]) != 0])
-            for begin, end in zip(starts, np.r_[starts[1:], order.size]):
-                for lower in range(begin, end, GROUP_NODES):
-                    nodes = order[lower:min(end, lower + GROUP_NODES)]
-                    row = first[nodes[0]]
-                    # (C^-T v)^T = v^T C^-1: the stencil's four rows weighted, as one product
-                    left = (weights[nodes][:, :, None] * v[nodes][:, None, :]).reshape(nodes.size, 4 * M)
-                    out[nodes] = left @ inverses[row:row + 4].reshape(4 * M, M)
-            forces.append(out)
-        for out in forces:
-            np.conjugate(out, out=out, where=negative[:, None])
-            out *= -np.conj(e)
+            if engine:
+                forces.append(_core.interpolated_observation_forces(inverses=inverses, first=first, weights=weights,
+                                                                    omega=omega, wavenumber=beta,
+                                                                    positions=self._positions))
+            else:
+                forces.append(_products(inverses, first, weights, omega < 0, e))
         return forces
+
+
+def _products(inverses, first, weights, negative, e) -> np.ndarray:
+    """What the engine's interpolated_observation_forces computes node by node, for many axles:
+    the nodes grouped by their stencil's first row, each group one matrix product (BLAS).
+    negative: Omega < 0 (n,); e: e* (n, M)."""
+    # C(-|Omega|) = conj C(|Omega|): C^-T(Omega) e* = conj(C(|Omega|)^-T conj(e*))
+    v = np.where(negative[:, None], np.conj(e), e)
+    M = e.shape[1]
+    order = np.argsort(first, kind="stable")
+    first = first[order]
+    # (C^-T v)^T = v^T C^-1: the stencil's four rows weighted, [w_0 v, .., w_3 v] against the
+    # four inverses stacked, one product for the nodes of each stencil (in the stencils' order)
+    left = (weights[order][:, :, None] * v[order][:, None, :]).reshape(order.size, 4 * M)
+    sorted_out = np.empty_like(left[:, :M])
+    starts = np.flatnonzero(np.r_[True, np.diff(first) != 0])
+    for begin, end in zip(starts, np.r_[starts[1:], order.size]):
+        row = first[begin]
+        np.matmul(left[begin:end], inverses[row:row + 4].reshape(4 * M, M), out=sorted_out[begin:end])
+    out = np.empty_like(e)
+    out[order] = sorted_out
+    np.conjugate(out, out=out, where=negative[:, None])
+    out *= -np.conj(e)
+    return out
 
 
 def _inverse_grid(table_frequency: np.ndarray, breaks: np.ndarray) -> tuple:

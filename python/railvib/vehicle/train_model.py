@@ -232,11 +232,9 @@ class TrainModel:
 
         coarser_rows: indices of rows of the table (each piece between the breaks keeping
         rows): also the same forces read from those rows alone, returned as (Q~, Q~ coarser),
-        the prediction's estimate of the table's error. Up to ENGINE_SOLVE_ORDER axles both
-        are assembled and solved node by node in the engine, in one call
-        (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``); for longer trains C^-T is
-        interpolated from its inverses on a grid of excitation frequencies
-        (:mod:`railvib.vehicle.observation_forces`).
+        the prediction's estimate of the table's error. C^-T is interpolated from its
+        inverses on a grid of excitation frequencies (:mod:`railvib.vehicle.observation_forces`:
+        within 1e-4 of the exact solves of the same C, and converging as h^4).
         """
         forces = self.observation_force_rule(speed, table_frequency, table_values, table_breaks,
                                              coarser_rows).at(omega, wavenumber)
@@ -246,10 +244,9 @@ class TrainModel:
                                table_breaks: ArrayLike = (), coarser_rows: Optional[ArrayLike] = None
                                ) -> ObservationForces:
         """What :meth:`observation_forces` shares between nodes, for evaluating it at many:
-        ``rule.at(omega, wavenumber)`` gives [Q~] or [Q~, Q~ coarser] (see
-        :mod:`railvib.vehicle.observation_forces`: exact node by node up to
-        ENGINE_SOLVE_ORDER axles, from interpolated inverses of C for longer trains, built
-        here once)."""
+        ``rule.at(omega, wavenumber)`` gives [Q~] or [Q~, Q~ coarser], from the inverses of C
+        on a grid of excitation frequencies built here once
+        (:mod:`railvib.vehicle.observation_forces`)."""
         frequency = np.ascontiguousarray(table_frequency, dtype=float)
         values = np.ascontiguousarray(table_values, dtype=complex)
         tables = [(frequency, values)]

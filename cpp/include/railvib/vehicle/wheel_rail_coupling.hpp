@@ -4,8 +4,8 @@
 /// many excitation frequencies (docs/model.md, 'Hertz contact and the wheel-rail forces'),
 /// the reduced forces solved node by node from them (reduced_forces below; the caller,
 /// python/railvib/vehicle/train_model.py, batches the dense solves of long trains in LAPACK
-/// instead), and the observation forces of the spectra with those of the table's error
-/// estimate for short trains (observation_forces below).
+/// instead), and the observation forces of the spectra at a node from interpolated inverses
+/// of C (interpolated_observation_forces below).
 ///
 /// A roughness harmonic exp(i beta x) at Omega = c beta reaches axle l (at x = a_l + c t) with
 /// the phase e_l^* = exp(i beta a_l). With C = Sigma_T + Sigma_R + diag(1/k_H) (train
@@ -158,39 +158,31 @@ inline void reduced_forces(const TrainLayout& train, const RailTable& rail, cons
   for (std::size_t l = 0; l < M; ++l) Q[l] *= -e[l];
 }
 
-/// @brief What observation_forces keeps between nodes (no allocation per node).
-struct ObservationWorkspace {
-  std::vector<Complex> A, observed, x, scratch;
-};
-
-/// @brief The observation forces Q~ = -conj(e*) o C^-T e* (M values into Q) at node i, with
-/// e*_l = exp(-i beta*_i a_l) (python/railvib/vehicle/train_model.py, observation_forces),
-/// and, when `coarser` is given, the same with the rail receptances read from that table
-/// (every other row of `rail`: the table's error estimate) into Q_coarser.
-///
-/// C^T is assembled in A (C written through a column-major view of a row-major buffer),
-/// solved by elimination with partial pivoting (solve_in_place); the coarser system likewise. For the few axles of one or two vehicles the two
-/// systems cost less than the calls, arrays and transposes of assembling and solving them
-/// from Python; a long train's 40 x 40 and larger are solved faster by LAPACK's blocked
-/// kernels (the caller batches them there).
-inline void observation_forces(const TrainLayout& train, const RailTable& rail, const RailTable* coarser,
-                               const Real* omega, const Real* beta, std::size_t i, Complex* Q,
-                               Complex* Q_coarser, ObservationWorkspace& w) {
-  using ColMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
-  const std::size_t M = train.axles();
-  const int N = static_cast<int>(M);
-  w.A.resize(M * M);
-  // e* (cos and sin of -beta* a_l: numpy's exp(-1j x) to the bit)
-  w.observed.resize(M);
-  for (std::size_t l = 0; l < M; ++l) w.observed[l] = std::polar(1.0, -beta[i] * train.positions[l]);
-  const RailTable* tables[2] = {&rail, coarser};
-  Complex* out[2] = {Q, Q_coarser};
-  for (int t = 0; t < (coarser ? 2 : 1); ++t) {
-    coupling_matrix(train, *tables[t], omega, i, Eigen::Map<ColMajor>(w.A.data(), N, N), &w.scratch);
-    w.x = w.observed;
-    railvib::detail::solve_in_place(w.A.data(), w.x.data(), N, 1);
-    for (std::size_t l = 0; l < M; ++l) out[t][l] = -std::conj(w.observed[l]) * w.x[l];
+/// @brief The observation forces Q~ = -conj(e*) o C^-T(Omega) e* (M values into Q) at node i,
+/// e*_l = exp(-i beta*_i a_l), from inverses of C on a grid of excitation frequencies
+/// (python/railvib/vehicle/observation_forces.py): C^-T(|Omega|) as the Lagrange rule
+/// sum_a weight[a] C^-T(grid[first + a]), four rows (a short piece weights the rest 0), and
+/// C^-T(-|Omega|) = conj C^-T(|Omega|), so that for Omega < 0 the rule is applied to conj(e*)
+/// and its result conjugated. inverses: the C^-1 of the grid (M x M each, row-major; rows
+/// first .. first + 3 must exist), positions a_l (M). The caller applies the same rule as
+/// one matrix product per stencil for long trains (BLAS); for a few vehicles, where those
+/// products are too small to pay for their calls, it runs here node by node: 4 M^2 products.
+inline void interpolated_observation_forces(const Complex* inverses, std::size_t M, std::size_t first,
+                                            const Real* weight, Real beta, bool negative, const Real* positions,
+                                            Complex* Q, Complex* star) {
+  for (std::size_t l = 0; l < M; ++l) star[l] = std::polar(1.0, -beta * positions[l]);  // numpy's exp(-1j x)
+  for (std::size_t k = 0; k < M; ++k) Q[k] = Complex(0.0);
+  // (C^-T v)_k = sum_l v_l (C^-1)_lk: rows of C^-1 weighted by v_l, summed over the stencil
+  for (std::size_t a = 0; a < 4; ++a) {
+    if (weight[a] == 0.0) continue;
+    const Complex* inverse = inverses + (first + a) * M * M;
+    for (std::size_t l = 0; l < M; ++l) {
+      const Complex v = weight[a] * (negative ? std::conj(star[l]) : star[l]);
+      const Complex* row = inverse + l * M;
+      for (std::size_t k = 0; k < M; ++k) Q[k] += v * row[k];
+    }
   }
+  for (std::size_t k = 0; k < M; ++k) Q[k] = -std::conj(star[k]) * (negative ? std::conj(Q[k]) : Q[k]);
 }
 
 }  // namespace railvib::vehicle
