@@ -51,12 +51,14 @@ from .. import _core
 #: 16.3/11.0 ms at 4, 8, 16 and 24 axles (40: 39/19 ms).
 ENGINE_AXLES = 16
 
-#: Grid points of the inverse table per interval of the rail-receptance table, >= 3 (a
-#: stencil of 4 in one interval). 4: the levels of a
+#: Grid steps of the inverse table per interval of the rail-receptance table at least, >= 3
+#: (a stencil of 4 in one interval), and POINTS_PER_DECADE at least: where the rail table is
+#: coarser than 40 rows per decade its intervals are cut finer. 4: the levels of a
 #: 7-coach Mk 3 at 83 m/s within 6e-4 dB of the exact node-by-node solves (3: 1.3e-3, 6:
 #: 3e-5 dB); the 112 rows of a 1-100 Hz prediction make 445 inverses (and 223 for the
 #: coarser rows), 0.5 s of the 30-coach prediction.
 SUBDIVISIONS = 4
+POINTS_PER_DECADE = 160
 
 
 
@@ -137,18 +139,25 @@ def _products(inverses, first, weights, negative, e) -> np.ndarray:
 
 def _inverse_grid(table_frequency: np.ndarray, breaks: np.ndarray) -> tuple:
     """The inverse table's ln f (increasing) and its pieces, one per piece of the rail table
-    between its breaks: (ln f of that piece's rows, index of its first grid point). A piece's
-    grid is its rows with SUBDIVISIONS - 1 points between each two, equally spaced in ln f:
-    rail interval i of the piece holds grid points first + i SUBDIVISIONS .. + SUBDIVISIONS."""
+    between its breaks: (ln f of that piece's rows, index of each of its intervals' first grid
+    point, with one more after the last). Each interval of the rail table is cut into
+    max(SUBDIVISIONS, width x POINTS_PER_DECADE / ln 10) equal steps in ln f: the inverse
+    table's spacing follows C^-1, not the density asked of the rail table (at the default 40
+    rows per decade, 4 a row; at 5 rows per decade, 32: cut in 4 there, the intervals spanned
+    a factor of 1.6 in f, and the forces of the table's error estimate, at 2.5 rows per
+    decade, were so far off that the estimate's 40 Hz band fell to the floor under a 0.24 dB
+    error)."""
     piece = np.searchsorted(breaks, table_frequency, side="right")
     grid, pieces, start = [], [], 0
-    steps = np.arange(SUBDIVISIONS) / SUBDIVISIONS
     for k in range(breaks.size + 1):
         rows = np.log(table_frequency[piece == k])
         # the rail table has a row either side of every break: no piece is empty
-        inner = (rows[:-1, None] + np.diff(rows)[:, None] * steps[None, :]).ravel()
-        grid.append(np.append(inner, rows[-1]))
-        pieces.append((rows, start))
+        # (1e-9: rows at exactly 1/40 decade make 4 steps, not 5 by rounding)
+        steps = np.diff(rows) * POINTS_PER_DECADE / np.log(10.0)
+        counts = np.maximum(SUBDIVISIONS, np.ceil(steps - 1e-9)).astype(np.int64)
+        inner = [rows[i] + (rows[i + 1] - rows[i]) * np.arange(n) / n for i, n in enumerate(counts)]
+        grid.append(np.concatenate(inner + [rows[-1:]]))
+        pieces.append((rows, start + np.concatenate([[0], np.cumsum(counts)])))
         start += grid[-1].size
     return np.concatenate(grid), pieces
 
@@ -159,28 +168,28 @@ def _stencils(log_grid: np.ndarray, pieces: list, breaks: np.ndarray, frequency:
     The frequency's piece and rail interval as the engine reads the rail table
     (``interpolation_weights``: clamped to the table's ends, a break equal to it counting as
     below it, a frequency in the gap between a piece's end row and its break extrapolated
-    from the end interval), then the 4 of that interval's SUBDIVISIONS + 1 grid points around
-    it. Within a rail interval C(Omega) is analytic (the rail receptances one cubic in ln f,
-    the vehicles exact); a stencil across a row would meet the kink of the piecewise cubic
-    there and converge as h^2, not h^4 (measured: 0.0137, 0.0077, 0.0017, 0.0005 dB at 2, 4,
-    8, 16 points per interval). A piece of one row is constant (weight 1)."""
+    from the end interval), then the 4 of that interval's grid points around it. Within a
+    rail interval C(Omega) is analytic (the rail receptances one cubic in ln f, the vehicles
+    exact); a stencil across a row would meet the kink of the piecewise cubic there and
+    converge as h^2, not h^4 (measured: 0.0137, 0.0077, 0.0017, 0.0005 dB at 2, 4, 8, 16
+    points per interval). A piece of one row is constant (weight 1)."""
     x = np.log(frequency)
     k = np.searchsorted(np.log(breaks), x, side="right") if breaks.size else np.zeros(x.size, dtype=int)
     first = np.empty(x.size, dtype=np.int64)
     weights = np.zeros((x.size, 4))
     for piece in np.unique(k):
         at = np.flatnonzero(k == piece)
-        rows, start = pieces[piece]
+        rows, starts = pieces[piece]
         if rows.size == 1:
-            first[at], weights[at, 0] = start, 1.0
+            first[at], weights[at, 0] = starts[0], 1.0
             continue
         u = np.clip(x[at], rows[0], rows[-1])
         interval = np.clip(np.searchsorted(rows, u, side="right") - 1, 0, rows.size - 2)
         low, width = rows[interval], rows[interval + 1] - rows[interval]
-        # grid points low + width m / SUBDIVISIONS, m = 0 .. SUBDIVISIONS; 4 around u
-        above = np.floor((u - low) / width * SUBDIVISIONS).astype(np.int64) + 1
-        offset = np.clip(above - 2, 0, SUBDIVISIONS + 1 - 4)
-        first[at] = start + interval * SUBDIVISIONS + offset
+        steps = starts[interval + 1] - starts[interval]
+        # the interval's grid points low + width m / steps, m = 0 .. steps; 4 around u
+        above = np.floor((u - low) / width * steps).astype(np.int64) + 1
+        first[at] = starts[interval] + np.clip(above - 2, 0, steps + 1 - 4)
         nodes = log_grid[first[at][:, None] + np.arange(4)]                          # (n, 4)
         for a in range(4):
             w = np.ones(at.size)
