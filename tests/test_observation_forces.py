@@ -144,3 +144,20 @@ def test_long_train_levels_converge_with_the_inverse_grid(monkeypatch):
                                                  bands=(31.5, 63.0)).level_total
     difference = np.abs(levels[4] - levels[12]).max()
     assert 0 < difference < 0.002
+
+
+def test_a_piece_of_one_row_is_constant_and_its_stencil_stays_in_the_grid():
+    # a break between the last two rows leaves a piece of one row: its nodes (beyond the
+    # break, and beyond the table's end, clamped) take that row's inverse alone, through a
+    # stencil whose other three points (of the piece before) weigh 0
+    frequency = np.array([1.0, 2.0, 4.0, 8.0])
+    breaks = np.array([6.0])
+    log_grid, pieces = observation_forces._inverse_grid(frequency, breaks)
+    first, weights = observation_forces._stencils(log_grid, pieces, breaks, np.array([7.0, 20.0, 3.0]))
+    last = log_grid.size - 1
+    assert np.exp(log_grid[last]) == pytest.approx(8.0)
+    for node in (0, 1):
+        assert first[node] + 3 <= last
+        np.testing.assert_array_equal(weights[node], [0.0, 0.0, 0.0, 1.0])
+    # below the break: the 4-point rule of its own piece, weights summing to 1
+    assert np.exp(log_grid[first[2] + 3]) <= 4.0 + 1e-12 and weights[2].sum() == pytest.approx(1.0)

@@ -35,6 +35,8 @@ lie on the real wavenumber axis and the integral exists only as a limit.
 from __future__ import annotations
 
 import functools
+import threading
+from collections import OrderedDict
 
 import warnings
 from typing import Optional, Tuple, Union
@@ -49,6 +51,33 @@ from .layered_ground import LayeredGround, SingularPointWarning
 from .winkler_foundation import WinklerFoundation
 
 DEFAULT_TOLERANCE = 1e-6
+
+#: Strip-load integrals kept (each holds a kappa-table of G at its frequency, ~0.4 ms to
+#: build): the last ones asked for, per ground, half-width, frequency and tolerance. A
+#: prediction's ~140 observation frequencies follow its bands, receivers and ground, not its
+#: speed, track or train, so the predictions of a study on one ground share them (0.05 s of
+#: a 0.5 s prediction). 256 cover a prediction 1-250 Hz and its searches.
+STRIP_INTEGRALS_KEPT = 256
+_STRIP_INTEGRALS: "OrderedDict[tuple, object]" = OrderedDict()
+_STRIP_INTEGRALS_LOCK = threading.Lock()
+
+
+def _strip_integrals(ground: LayeredGround, omega: float, half_width: float, tolerance: float):
+    """The engine's StripLoadIntegrals of the ground at omega (kept: STRIP_INTEGRALS_KEPT);
+    evaluate() is const and thread-safe, so one object serves every caller."""
+    key = (ground, omega, half_width, tolerance)
+    with _STRIP_INTEGRALS_LOCK:
+        integrals = _STRIP_INTEGRALS.get(key)
+        if integrals is not None:
+            _STRIP_INTEGRALS.move_to_end(key)
+            return integrals
+    integrals = _core.StripLoadIntegrals(ground=ground._engine, omega=omega, half_width=half_width,
+                                         tolerance=tolerance)
+    with _STRIP_INTEGRALS_LOCK:
+        _STRIP_INTEGRALS[key] = integrals
+        while len(_STRIP_INTEGRALS) > STRIP_INTEGRALS_KEPT:
+            _STRIP_INTEGRALS.popitem(last=False)
+    return integrals
 """Default relative accuracy of H: far below what a vibration prediction needs (0.1 dB ~ 1e-2)."""
 
 Ground = Union[LayeredGround, WinklerFoundation]
@@ -114,7 +143,7 @@ def strip_load_response(ground: Ground, wavenumber: ArrayLike, offsets: ArrayLik
         return (H, np.zeros(H.shape)) if return_error else H
     b = _check_half_width(half_width)
     _warn_singular(ground, beta, f)
-    integrals = _core.StripLoadIntegrals(ground=ground._engine, omega=omega, half_width=b, tolerance=tol)
+    integrals = _strip_integrals(ground, omega, b, tol)
     H, error, _, converged = integrals.evaluate(beta=np.ascontiguousarray(beta.ravel()),
                                                 offsets=np.ascontiguousarray(np.atleast_1d(y)))
     if not np.all(converged):

@@ -83,14 +83,10 @@ class ObservationForces:
             self._inverse_tables.append((log_grid, pieces, self._inverses_at(log_grid, frequency, values)))
 
     def _inverses_at(self, log_grid, table_frequency, table) -> np.ndarray:
-        """C^-1 at the grid frequencies, (n_grid + 3, M, M): three zero matrices after the last,
-        so that every stencil's four rows exist (a short piece weights the missing ones 0)."""
+        """C^-1 at the grid frequencies, (n_grid, M, M)."""
         omega = 2.0 * np.pi * np.exp(log_grid)
         coupling, _ = _core.coupling_matrices(**self._arguments_at(omega, table_frequency, table))
-        M = self._positions.size
-        inverses = np.zeros((omega.size + 3, M, M), dtype=complex)
-        inverses[:omega.size] = np.linalg.inv(coupling)
-        return inverses
+        return np.linalg.inv(coupling)
 
     def at(self, omega: ArrayLike, wavenumber: ArrayLike) -> list:
         omega = np.ascontiguousarray(omega, dtype=float)
@@ -172,7 +168,9 @@ def _stencils(log_grid: np.ndarray, pieces: list, breaks: np.ndarray, frequency:
     rail interval C(Omega) is analytic (the rail receptances one cubic in ln f, the vehicles
     exact); a stencil across a row would meet the kink of the piecewise cubic there and
     converge as h^2, not h^4 (measured: 0.0137, 0.0077, 0.0017, 0.0005 dB at 2, 4, 8, 16
-    points per interval). A piece of one row is constant (weight 1)."""
+    points per interval). A piece of one row is constant (weight 1 on its point, the stencil's
+    other three points, of the pieces around, weighted 0): every stencil's four points exist
+    (the rail table has two rows at least, the grid five points)."""
     x = np.log(frequency)
     k = np.searchsorted(np.log(breaks), x, side="right") if breaks.size else np.zeros(x.size, dtype=int)
     first = np.empty(x.size, dtype=np.int64)
@@ -180,8 +178,9 @@ def _stencils(log_grid: np.ndarray, pieces: list, breaks: np.ndarray, frequency:
     for piece in np.unique(k):
         at = np.flatnonzero(k == piece)
         rows, starts = pieces[piece]
-        if rows.size == 1:
-            first[at], weights[at, 0] = starts[0], 1.0
+        if rows.size == 1:                        # the grid's 4 points from here, weight 1 on it
+            first[at] = min(starts[0], log_grid.size - 4)
+            weights[at, starts[0] - first[at]] = 1.0
             continue
         u = np.clip(x[at], rows[0], rows[-1])
         interval = np.clip(np.searchsorted(rows, u, side="right") - 1, 0, rows.size - 2)
