@@ -411,3 +411,22 @@ def test_every_track_preset_converges_where_it_was_worst(track, ground, speed, d
                             frequencies_per_band=4 * sp.FREQUENCIES_PER_BAND, **kw)
     difference = np.abs(default.level_total - refined.level_total)
     assert difference.max() < 0.1 and np.all(difference <= default.level_error), (difference, default.level_error)
+
+
+def test_the_dominant_eigenpairs_are_those_of_eigh():
+    # power iteration from the column of largest diagonal (sp._dominant_eigenpairs) against
+    # numpy's eigh: nearly coherent matrices (second eigenvalue ~1e-2 of the first, as the
+    # trains' D) converge; an identity (equal eigenvalues: no convergence) goes to eigh; a
+    # zero matrix gives 0. Rounding only: 1e-13 (measured ~1e-15).
+    rng = np.random.default_rng(4)
+    q = rng.standard_normal((30, 40)) + 1j * rng.standard_normal((30, 40))
+    r = rng.standard_normal((30, 40, 3)) + 1j * rng.standard_normal((30, 40, 3))
+    D = q[:, :, None] * np.conj(q[:, None, :]) + 0.02 * np.matmul(r, np.conj(np.swapaxes(r, 1, 2)))
+    D = np.concatenate([D, np.zeros((1, 40, 40)), np.eye(40)[None]])
+    values, vectors = sp._dominant_eigenpairs(D.astype(complex))
+    w, v = np.linalg.eigh(D)
+    np.testing.assert_allclose(values, w[:, -1], rtol=1e-13, atol=0)
+    overlap = np.abs(np.einsum("ni,ni->n", np.conj(v[:, :, -1]), vectors))
+    np.testing.assert_allclose(overlap[:-2], 1.0, atol=1e-13)
+    assert values[-2] == 0 and not np.any(vectors[-2])
+    np.testing.assert_allclose(np.linalg.norm(vectors[-1]), 1.0)

@@ -1019,14 +1019,51 @@ def _coherent_part(D):
     n_c, n_y, M, _ = D.shape
     coherent = np.zeros((n_c, n_y, M), dtype=complex)
     for iy in range(n_y):
-        values, vectors = np.linalg.eigh(D[:, iy])                   # ascending eigenvalues
-        q = vectors[:, :, -1] * np.sqrt(np.maximum(values[:, -1], 0.0))[:, None]
+        values, vectors = _dominant_eigenpairs(D[:, iy])
+        q = vectors * np.sqrt(np.maximum(values, 0.0))[:, None]
         for k in range(1, n_c):                                       # continuous phase
             overlap = np.vdot(q[k - 1], q[k])
             if overlap != 0:
                 q[k] *= np.conj(overlap) / abs(overlap)
         coherent[:, iy] = q
     return coherent
+
+
+#: Power iterations at most for a dominant eigenvector (then eigh), and the change of the unit
+#: vector between two at which it has converged.
+POWER_ITERATIONS = 60
+POWER_TOLERANCE = 1e-12
+
+
+def _dominant_eigenpairs(A) -> tuple:
+    """The largest eigenvalue (n,) and its unit eigenvector (n, M) of each Hermitian positive
+    semi-definite A (n, M, M), by power iteration from A's column of largest diagonal (for a
+    nearly coherent D = q q^H + R that column is already ~q). D's second eigenvalue is at most
+    0.075 of its first for the Mk 3 trains (median 0.004-0.006, 1 and 10 coaches, 1-100 Hz):
+    converged to POWER_TOLERANCE in ~5-12 products M^2, where eigh's full decomposition costs
+    ~M^3 (30 coaches, 120 axles: 1.3 s of the prediction); a matrix not converged (nearly
+    equal first eigenvalues) goes to eigh. A zero matrix gives 0 and a zero vector."""
+    n, M, _ = A.shape
+    column = np.argmax(np.real(np.einsum("nii->ni", A)), axis=1)
+    x = A[np.arange(n), :, column]
+    norm = np.linalg.norm(x, axis=1)
+    live = norm > 0
+    x[live] /= norm[live, None]
+    converged = ~live
+    for _ in range(POWER_ITERATIONS):
+        if np.all(converged):
+            break
+        y = np.einsum("nij,nj->ni", A, x)            # (numpy's stacked matmul: 12x slower here)
+        size = np.linalg.norm(y, axis=1)
+        y[live] /= size[live, None]
+        converged |= live & (np.linalg.norm(y - x, axis=1) <= POWER_TOLERANCE)
+        x = np.where(live[:, None], y, x)
+    values = np.real(np.einsum("ni,nij,nj->n", np.conj(x), A, x))
+    if not np.all(converged):
+        rest = ~converged
+        w, v = np.linalg.eigh(A[rest])                                   # ascending eigenvalues
+        values[rest], x[rest] = w[:, -1], v[:, :, -1]
+    return values, x
 
 
 def _check_bands(bands) -> ThirdOctaveBands:
