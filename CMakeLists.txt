@@ -43,8 +43,10 @@ target_compile_features(railvib INTERFACE cxx_std_17)
 # evaluated in the consumer's build, so an installed copy passes it on to GCC consumers only.
 target_compile_options(railvib INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fcx-fortran-rules>)
 
-# -march=native is opt-in only: a binary built with it dies on an older CPU. It applies to
-# this build (the extension, the tests) and is not passed on to consumers of an installed copy.
+# -march=native is opt-in: a binary built with it dies on an older CPU. The Makefile turns it
+# on (the machine that builds is the one that runs); `pip install .` stays portable. It
+# applies to this build (the extension, the tests) and is not passed on to consumers of an
+# installed copy.
 option(RAILVIB_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 if(RAILVIB_NATIVE)
   target_compile_options(railvib INTERFACE

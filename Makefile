@@ -11,6 +11,12 @@ SOURCES := $(shell find cpp bindings python -type f \( -name '*.hpp' -o -name '*
 
 # Every pip install takes the pinned versions of constraints.txt.
 CONSTRAINTS := -c constraints.txt
+# The engine is compiled for this machine's CPU (-march=native: its vector instructions and
+# FMA): 1.1x faster predictions, 1.3x faster G(kappa, omega) here (bench/bench_speed.py). Such
+# a build runs only on CPUs with the same instructions: `make setup NATIVE=OFF` (after `make
+# clean`) builds a portable one, as a plain `pip install .` does.
+NATIVE ?= ON
+NATIVE_BUILD := -Ccmake.define.RAILVIB_NATIVE=$(NATIVE)
 EXTRAS := test,plot,progress,data
 
 .PHONY: all setup run test test-python test-cpp test-quick test-floor dev bench clean
@@ -31,7 +37,7 @@ $(VENV)/.tools: $(EIGEN_HEADER) constraints.txt
 # No build isolation: the build folder (build/python) persists, so rebuilds are incremental.
 # The test extra holds everything the tests import, the optional extras included.
 $(VENV)/.installed: $(VENV)/.tools $(SOURCES) constraints.txt
-	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation ".[$(EXTRAS)]"
+	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation $(NATIVE_BUILD) ".[$(EXTRAS)]"
 	touch $@
 
 setup: $(VENV)/.installed
@@ -49,7 +55,7 @@ test-python: setup
 # without the slow end-to-end runs; a few seconds to a minute). `make test` reinstalls the
 # package normally and runs everything.
 dev: $(VENV)/.tools
-	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation -Ceditable.rebuild=true -Ceditable.verbose=false -e ".[$(EXTRAS)]"
+	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation $(NATIVE_BUILD) -Ceditable.rebuild=true -Ceditable.verbose=false -e ".[$(EXTRAS)]"
 	touch $(VENV)/.installed
 
 test-quick: $(VENV)/.tools
@@ -57,7 +63,7 @@ test-quick: $(VENV)/.tools
 	$(PY) -m pytest -q -m "not slow"
 
 test-cpp: $(EIGEN_HEADER) $(VENV)/.tools
-	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cmake --preset cpp-tests > /dev/null
+	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cmake --preset cpp-tests -DRAILVIB_NATIVE=$(NATIVE) > /dev/null
 	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cmake --build --preset cpp-tests -j 2
 	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" ctest --preset cpp-tests
 	$(MAKE) --no-print-directory test-embed
@@ -86,7 +92,7 @@ test-floor: $(EIGEN_HEADER) constraints.txt
 	$(FLOOR_VENV)/bin/python -m pip install -q -c $(FLOOR_VENV)/constraints.txt --upgrade pip
 	$(FLOOR_VENV)/bin/python -m pip install -q -c $(FLOOR_VENV)/constraints.txt scikit-build-core pybind11 numpy cmake ninja
 	$(FLOOR_VENV)/bin/python -m pip install -q -c $(FLOOR_VENV)/constraints.txt --no-build-isolation \
-	  -Cbuild-dir=build/python-floor ".[$(EXTRAS)]"
+	  $(NATIVE_BUILD) -Cbuild-dir=build/python-floor ".[$(EXTRAS)]"
 	$(FLOOR_VENV)/bin/python -c "import numpy; print('numpy', numpy.__version__)"
 	$(FLOOR_VENV)/bin/python -m pytest -q -m "not slow" -p no:cacheprovider
 

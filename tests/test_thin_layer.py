@@ -171,12 +171,14 @@ def test_model_reuse_and_residues():
 
 def test_modal_error_is_reported():
     # The modal G is checked against a direct solve of the model's own matrices. Normally
-    # round-off (~1e-10); a mesh graded over many decades (max_wavenumber 2e4 times the
-    # shear wavenumber) defeats the eigen-solver, and the user is warned.
+    # round-off (~1e-10); a mesh graded over many decades (max_wavenumber 2e5 times the
+    # shear wavenumber) defeats the eigen-solver, and the user is warned. (At 2e4 times the
+    # error was 1.2e-2 in a portable build and 1.7e-8 in one with FMA, -march=native: no
+    # warning there; at 2e5 times 1.8 and 1.25.)
     model = rv.ThinLayerModel(table2(), 20.0)
     assert model.modal_error < 1e-8
     with pytest.warns(rv.ThinLayerAccuracyWarning, match="max_wavenumber"):
-        rv.ThinLayerModel(halfspace(), 20.0, 6, element_order=1, max_wavenumber=1e4)
+        rv.ThinLayerModel(halfspace(), 20.0, 6, element_order=1, max_wavenumber=1e5)
 
 
 def test_negative_frequency_is_conjugate():
