@@ -181,17 +181,10 @@ def test_the_plan_evens_out_the_cases_per_thread():
     assert sorted(e[0].digest for e in planned) == sorted(c.digest for c in cases)   # each case once
     assert planned[0][2] is None and all(e[2] is planned[0][0] for e in planned[1:])  # one leader, first
     # 19 cases after the leader, which runs on both workers' threads: the odd one on its worker
-    giver = planned[0][1]
-    receiver = "b" if giver == "a" else "a"
+    leading = planned[0][1]
+    other = "b" if leading == "a" else "a"
     counts = {a: sum(e[1] == a for e in planned) for a in ("a", "b")}
-    assert counts[giver] == 1 + 10 and counts[receiver] == 9, counts
-    # the chain split between the workers: the giving worker runs its part right after its first
-    # chain (its nodes saved early), the receiving one its part last
-    queues = {a: [e[0].inputs["scenario"]["speeds"][0] for e in planned if e[1] == a] for a in ("a", "b")}
-    split = set(queues["a"]) & set(queues["b"])
-    assert len(split) == 1, queues
-    (speed,) = split
-    assert queues[giver][:6] == [20.0] * 4 + [speed] * 2 and queues[receiver][-1] == speed, queues
+    assert counts[leading] == 1 + 10 and counts[other] == 9, counts
     # weighted by threads: a worker of two threads takes about twice the cases of a one-thread
     # worker (after the leader, on all three threads, 8 on two threads against 3 on one)
     planned = plan(_cases([("g", s) for s in (20.0, 25.0, 30.0) for _ in range(4)]), {"a": 2, "b": 1})

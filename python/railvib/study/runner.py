@@ -234,11 +234,6 @@ def sharing_leaders(planned: list) -> set:
             if leader is not None and address != where[leader.digest]}
 
 
-def _chain(case) -> tuple:
-    """The chain of a case: its group and its speed."""
-    return case.group, case.inputs["scenario"]["speeds"][0]
-
-
 def _balance(out: list, workers: dict) -> None:
     """Evens out the cases per thread of a plan (in place): whole chains can leave one worker
     a chain longer than another (five speeds of four cases on two workers: 12 cases against 8,
@@ -246,43 +241,25 @@ def _balance(out: list, workers: dict) -> None:
     not move them). While moving one case from the most loaded worker to the least loaded
     makes the largest load smaller, the most loaded worker's last case that is not a leader
     goes to the end of the least loaded one's queue: it runs last there, long after its
-    leader, and reads the table from disk.
-
-    What the giving worker kept of such a chain then runs right after its first chain: the
-    nodes of that speed are built and saved early, and the receiving worker, which merges the
-    table file into its own at every save, has them by the time the moved cases run at the end
-    of its queue. Left at the end of both queues, the two halves ran at once and built those
-    nodes twice (6-14 thousand of the sweep's 222 thousand)."""
+    leader, and reads the table from disk (the nodes of its speed the other worker built
+    meanwhile are built again: the sweep on two workers builds 5-14 thousand of its 222
+    thousand nodes twice, ~0.1-0.2 s)."""
     count = {address: 0 for address in workers}
     for entry in out:
         count[entry[1]] += 1
-    split = set()   # (giving worker, chain)
     while True:
         most = max(count, key=lambda a: (count[a] / workers[a], a))
         least = min(count, key=lambda a: (count[a] / workers[a], a))
         if (count[least] + 1) / workers[least] >= count[most] / workers[most]:
-            break
+            return
         movable = [i for i, entry in enumerate(out) if entry[1] == most and entry[2] is not None]
         if not movable:
-            break
+            return
         entry = out.pop(movable[-1])
-        split.add((most, _chain(entry[0])))
         entry[1], entry[3] = least, workers[least]
         out.append(entry)
         count[most] -= 1
         count[least] += 1
-    for address, chain in split:
-        own = [i for i, entry in enumerate(out) if entry[1] == address]
-        first = _chain(out[own[0]][0])
-        kept = [i for i in own if _chain(out[i][0]) == chain]
-        if chain == first or not kept:
-            continue
-        after = max(i for i in own if _chain(out[i][0]) == first)   # the last case of its first chain
-        entries = [out[i] for i in kept]
-        for i in reversed(kept):
-            del out[i]
-        position = after + 1 - sum(i < after for i in kept)
-        out[position:position] = entries
 
 
 def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Optional[int], timeout: float) -> None:
