@@ -199,6 +199,16 @@ def plan(todo: list, workers: dict, hosts: Optional[dict] = None) -> list:
     return [tuple(entry) for entry in out]
 
 
+def _move(out: list, index: int, address: str, workers: dict, count: dict) -> None:
+    """Planned case ``out[index]`` to the worker at ``address`` (with that worker's threads),
+    to the end of the plan; ``count`` (cases per worker) follows."""
+    entry = out.pop(index)
+    count[entry[1]] -= 1
+    entry[1], entry[3] = address, workers[address]
+    out.append(entry)
+    count[address] += 1
+
+
 def _odd_case_to_the_leader(out: list, workers: dict, address: str, lenders: list) -> None:
     """The worker ``address`` of a leader that the workers ``lenders`` wait for (lending it
     their threads) takes the odd case once the cases are even (in place): they are all busy
@@ -216,11 +226,7 @@ def _odd_case_to_the_leader(out: list, workers: dict, address: str, lenders: lis
             movable = [i for i, entry in enumerate(out) if entry[1] == lender and entry[2] is not None]
             if len(movable) < 2:   # its first case stays: it waits for the leader, lending its threads
                 break
-            entry = out.pop(movable[-1])
-            entry[1], entry[3] = address, workers[address]
-            out.append(entry)
-            count[lender] -= 1
-            count[address] += 1
+            _move(out, movable[-1], address, workers, count)
 
 
 def sharing_leaders(planned: list) -> set:
@@ -255,11 +261,7 @@ def _balance(out: list, workers: dict) -> None:
         movable = [i for i, entry in enumerate(out) if entry[1] == most and entry[2] is not None]
         if not movable:
             return
-        entry = out.pop(movable[-1])
-        entry[1], entry[3] = least, workers[least]
-        out.append(entry)
-        count[most] -= 1
-        count[least] += 1
+        _move(out, movable[-1], least, workers, count)
 
 
 def _run_on_dask(todo: list, finished, scheduler: Optional[str], workers: Optional[int], timeout: float) -> None:
