@@ -193,9 +193,9 @@ PHASE_POINTS = 16
 SUBDIVISIONS = 8
 #: Quadrature nodes per call on the forces (observation frequencies in groups of about this
 #: many): a long train's forces are one matrix product per stencil of its inverse table over
-#: the call's nodes (vehicle.observation_forces), ~10 nodes a product at 4096; the 10-coach
-#: force step took 0.11 s at 4096 and 0.16 s at 1024; ~45k nodes make ~11 groups to share
-#: among the threads.
+#: the call's nodes (vehicle.observation_forces), and the more nodes share a stencil the fewer
+#: and larger the products (4090 nodes of 10 observation frequencies of a 10-coach train: 146
+#: stencils, ~28 nodes a product); ~45k nodes make ~11 groups to share among the threads.
 FORCE_NODES = 4096
 
 CONVENTIONS = ("exp(+i omega t); f~(beta) = int f(x) exp(-i beta x) dx; z down; train in +x, axle l at "
