@@ -10,7 +10,8 @@ C = Sigma_T + Sigma_R + diag(1/k_H) the M x M coupling matrix of paper Eq. 22, i
 receptances Sigma_R interpolated (cubic in ln f) from one table at the distinct axle
 distances. C depends on Omega only, and so does its inverse: :class:`ObservationForces`
 inverts C on a grid of excitation frequencies (the rail table's rows, each interval cut in
-SUBDIVISIONS, as many again for the coarser rows of the error estimate) and at a node
+SUBDIVISIONS steps at least; a grid of their own for the coarser rows of the error
+estimate) and at a node
 interpolates C^-T by the 4-point Lagrange rule in ln f and applies it to e*: 4 M^2 products.
 Up to ENGINE_AXLES the engine does that node by node
 (``cpp/include/railvib/vehicle/wheel_rail_coupling.hpp``); for longer trains the nodes that
@@ -19,7 +20,8 @@ share a stencil are one matrix product (BLAS).
 Solving C at every node instead costs a dense factorisation per node and table: for one Mk 3
 coach 0.21 s of a 0.73 s prediction (with the vehicles' receptances at every node), now
 0.04 s; ~20 us at 40 axles and ~245 us at 120 with LAPACK, with as much again to assemble C:
-a 10-coach prediction 3.9 s and a 30-coach one 49 s, now 1.6 s and 9-15 s.
+a 10-coach prediction 3.9 s and a 30-coach one 35-49 s, now ~1.3 s and ~7 s
+(bench/bench_speed.py, one core, best of two).
 
 Why the inverse can be interpolated. C(Omega) varies with Omega through the vehicles'
 receptances (damped modes), the contact springs (constant) and the rail receptances, which
@@ -38,8 +40,6 @@ every other row of the table (their inverses on a grid of their own).
 
 from __future__ import annotations
 
-from typing import Optional
-
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -55,8 +55,8 @@ ENGINE_AXLES = 16
 #: (a stencil of 4 in one interval), and POINTS_PER_DECADE at least: where the rail table is
 #: coarser than 40 rows per decade its intervals are cut finer. 4: the levels of a
 #: 7-coach Mk 3 at 83 m/s within 6e-4 dB of the exact node-by-node solves (3: 1.3e-3, 6:
-#: 3e-5 dB); the 112 rows of a 1-100 Hz prediction make 445 inverses (and 223 for the
-#: coarser rows), 0.5 s of the 30-coach prediction.
+#: 3e-5 dB); the 112 rows of a 1-100 Hz prediction make 449 inverses, and the coarser rows'
+#: 56 intervals of 8 steps as many again: ~1 s of the 30-coach prediction (120 x 120 each).
 SUBDIVISIONS = 4
 POINTS_PER_DECADE = 160
 
