@@ -115,6 +115,7 @@ from numpy.typing import ArrayLike
 from .. import _core, progress
 from ..ground import table_cache as ground_table_cache
 from ..axle_distances import distinct_axle_distances
+from ..lagrange import lagrange_weights
 from ..checks import finite_array, finite_number
 from ..cores import available_cores, one_blas_thread
 from ..conventions import REFERENCE_VELOCITY, TWO_PI
@@ -133,9 +134,8 @@ class CoupledModel(Protocol):
     train: the :class:`railvib.Train`; track_ground: the :class:`railvib.TrackGround`;
     axle_positions a_l [m] at t = 0, leading first; rail_receptance_table: w_R at the distinct
     axle distances per positive excitation frequency; reduced_forces: the wheel-rail forces
-    with the roughness phase along the train taken out (paper Eq. 22); observation_forces and
-    observation_force_rule: the forces as the ground at a fixed point sees them (the second
-    for evaluating them at many nodes).
+    with the roughness phase along the train taken out (paper Eq. 22); observation_force_rule:
+    the forces as the ground at a fixed point sees them, for evaluating them at many nodes.
     """
 
     train: object
@@ -150,10 +150,6 @@ class CoupledModel(Protocol):
 
 
     def reduced_forces(self, omega, speed, table_frequency, table_values, table_breaks=()) -> np.ndarray: ...
-
-
-    def observation_forces(self, omega, wavenumber, speed, table_frequency, table_values,
-                           table_breaks=(), coarser_rows=None): ...
 
 
     def observation_force_rule(self, speed, table_frequency, table_values, table_breaks=(), coarser_rows=None): ...
@@ -841,7 +837,7 @@ def _rail_receptance_table(model, omega, speed: float, settings: _Settings, cros
     ``omega`` [rad/s]: (table_frequency [Hz], table (n_table, n_distances), breaks [Hz]), the
     grid of :func:`_rail_receptance_frequencies` cut at the ``crossings`` [(frequency [Hz],
     half-width)] of undamped track-ground waves (:func:`railvib.prediction.undamped_crossings.
-    bracketed_rows`), read by ``model.observation_forces`` or ``model.reduced_forces`` with
+    bracketed_rows`), read by ``model.observation_force_rule`` or ``model.reduced_forces`` with
     those breaks. The prediction's and the passby's alike: the only call on the moving-load
     engine."""
     table_frequency, breaks = undamped_crossings.bracketed_rows(_rail_receptance_frequencies(omega, settings),
@@ -994,13 +990,7 @@ def _lagrange_stencils(x, xf):
     the nodes x[first .. first + p - 1] around each xf (clamped to the ends)."""
     p = min(4, x.size)
     first = np.clip(np.searchsorted(x, xf, side="right") - p // 2, 0, x.size - p)
-    nodes = x[first[:, None] + np.arange(p)]                                   # (n_f, p)
-    weights = np.ones((xf.size, p))
-    for a in range(p):
-        for b in range(p):
-            if b != a:
-                weights[:, a] *= (xf - nodes[:, b]) / (nodes[:, a] - nodes[:, b])
-    return first, weights
+    return first, lagrange_weights(xf, x[first[:, None] + np.arange(p)])
 
 
 def _coherent_part(D):
@@ -1057,7 +1047,7 @@ def _dominant_eigenpairs(A) -> tuple:
         size = np.linalg.norm(y, axis=1)
         y[live] /= size[live, None]
         converged |= live & (np.linalg.norm(y - x, axis=1) <= POWER_TOLERANCE)
-        x = np.where(live[:, None], y, x)
+        x = y                                          # (a zero matrix keeps x = A x = 0)
     values = np.real(np.einsum("ni,nij,nj->n", np.conj(x), A, x))
     if not np.all(converged):
         rest = ~converged

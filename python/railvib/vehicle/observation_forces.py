@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..lagrange import lagrange_weights
 
 #: Up to this many axles the engine applies the interpolated inverses node by node (4 M^2
 #: products each); beyond, one matrix product per stencil (BLAS) costs less than the engine's
@@ -73,20 +74,15 @@ class ObservationForces:
     def __init__(self, arguments_at, positions: np.ndarray, tables: list, breaks: np.ndarray):
         # arguments_at(omega, table_frequency, table): the engine's arguments at omega.
         # Each table its own grid (the coarser rows' forces are those a call on them alone
-        # would give, to the bit): (ln f, pieces, inverses) per table
-        self._arguments_at = arguments_at
+        # would give, to the bit): (ln f, pieces, C^-1 at the grid's frequencies) per table
         self._positions = positions
         self._breaks = breaks
         self._inverse_tables = []
         for frequency, values in tables:
             log_grid, pieces = _inverse_grid(frequency, breaks)
-            self._inverse_tables.append((log_grid, pieces, self._inverses_at(log_grid, frequency, values)))
-
-    def _inverses_at(self, log_grid, table_frequency, table) -> np.ndarray:
-        """C^-1 at the grid frequencies, (n_grid, M, M)."""
-        omega = 2.0 * np.pi * np.exp(log_grid)
-        coupling, _ = _core.coupling_matrices(**self._arguments_at(omega, table_frequency, table))
-        return np.linalg.inv(coupling)
+            omega = 2.0 * np.pi * np.exp(log_grid)
+            coupling, _ = _core.coupling_matrices(**arguments_at(omega, frequency, values))
+            self._inverse_tables.append((log_grid, pieces, np.linalg.inv(coupling)))
 
     def at(self, omega: ArrayLike, wavenumber: ArrayLike) -> list:
         omega = np.ascontiguousarray(omega, dtype=float)
@@ -189,11 +185,5 @@ def _stencils(log_grid: np.ndarray, pieces: list, breaks: np.ndarray, frequency:
         # the interval's grid points low + width m / steps, m = 0 .. steps; 4 around u
         above = np.floor((u - low) / width * steps).astype(np.int64) + 1
         first[at] = starts[interval] + np.clip(above - 2, 0, steps + 1 - 4)
-        nodes = log_grid[first[at][:, None] + np.arange(4)]                          # (n, 4)
-        for a in range(4):
-            w = np.ones(at.size)
-            for b in range(4):
-                if b != a:
-                    w *= (x[at] - nodes[:, b]) / (nodes[:, a] - nodes[:, b])
-            weights[at, a] = w
+        weights[at] = lagrange_weights(x[at], log_grid[first[at][:, None] + np.arange(4)])
     return first, weights
