@@ -128,7 +128,7 @@ def test_the_cut_on_peak_is_flattened_at_60_m_per_s(lighter_on_table2):
 def test_nodes_are_built_in_lazy_blocks_where_read():
     # A table of its own (another half-width: not the shared one). Two nearby pairs (one pair,
     # or pairs sharing one omega, go to the exact ground) read 4 x 4 stencils over 4-5 rows x
-    # 1-2 blocks of 16 wavenumbers: at most 160 nodes are built, not whole rows (468
+    # 1-2 blocks of block_size wavenumbers: at most 10 blocks are built, not whole rows (468
     # wavenumbers each); reading the same pairs again builds nothing, and
     # the values are those of the exact ground at the nodes (interpolation <= 1e-3 as above).
     ground = rv.presets.ground("sheng2004")
@@ -136,7 +136,7 @@ def test_nodes_are_built_in_lazy_blocks_where_read():
     assert table.nodes_built == 0
     k = table.stiffness(beta=np.array([0.8, 0.8001]), omega=2 * np.pi * np.array([20.0, 20.01]))
     built = table.nodes_built
-    assert 0 < built <= 160, built
+    assert 0 < built <= 10 * table.block_size, built
     table.stiffness(beta=np.array([0.8, 0.8001]), omega=2 * np.pi * np.array([20.0, 20.01]))
     assert table.nodes_built == built
     exact = rv.ground_under_track(ground, 1.2, tolerance=1e-5).stiffness(beta=np.array([0.8]), omega=np.array([2 * np.pi * 20.0]))

@@ -48,7 +48,7 @@ from ..disk_cache import directory
 from ..version import __version__
 
 #: What the files hold: the centreline displacement H = 1/k_G at the (slowness, omega)
-#: nodes, blocks of 16.
+#: nodes, in the table's blocks (their size is in the key).
 FORMAT = "H-slowness-blocks-1"
 #: Tables registered in this process: key -> [table, nodes when last loaded or saved]; the
 #: oldest is saved and let go beyond MAX_TABLES (as railvib.ground.under_track keeps 8 in memory).

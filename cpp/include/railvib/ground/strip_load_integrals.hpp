@@ -85,12 +85,15 @@ namespace railvib::ground {
 
 namespace detail {
 
-/// 16-point Gauss-Legendre rule and its Legendre analysis: c_n = sum_i analysis[n][i] a(t_i)
-/// are the coefficients of the interpolant sum_n c_n P_n through the 16 nodes.
+/// 16-point Gauss-Legendre rule and its Legendre analysis: c_n = sum_i by_node[i][n] a(t_i)
+/// are the coefficients of the interpolant sum_n c_n P_n through the 16 nodes. The analysis
+/// matrix is stored by node (by columns): c is then a sum of 16 columns (vector
+/// multiply-adds), not 16 dot products each ending in a horizontal sum (~15 % of a strip
+/// integral's time).
 struct GaussLegendre {
   static constexpr int size = 16;
   std::array<Real, size> node{}, weight{};
-  Real analysis[size][size]{};
+  alignas(64) Real by_node[size][size]{};
   GaussLegendre() {
     constexpr int n = size;
     for (int i = 0; i < n; ++i) {
@@ -115,7 +118,7 @@ struct GaussLegendre {
       legendre[0] = 1.0;
       legendre[1] = node[i];
       for (int k = 2; k < n; ++k) legendre[k] = ((2 * k - 1) * node[i] * legendre[k - 1] - (k - 1) * legendre[k - 2]) / k;
-      for (int k = 0; k < n; ++k) analysis[k][i] = 0.5 * (2 * k + 1) * weight[i] * legendre[k];
+      for (int k = 0; k < n; ++k) by_node[i][k] = 0.5 * (2 * k + 1) * weight[i] * legendre[k];
     }
   }
 };
@@ -464,6 +467,13 @@ class StripLoadIntegrals {
     Real error = 0.0, table_error = 0.0, magnitude = 0.0;
   };
 
+  // A panel between add_panels_'s two parts: where it is stored, its first Bessel argument in
+  // the batch's and its coefficients c_n times 2 (-1)^floor(n/2) (the moments' signs).
+  struct PendingPanel {
+    std::size_t slot, first_lane;
+    std::array<Complex, detail::GaussLegendre::size> signed_c;
+  };
+
   struct Work {
     Real beta = 0.0;
     std::vector<Real> y;
@@ -475,9 +485,14 @@ class StripLoadIntegrals {
     const Tail* shared = nullptr;  // the shared tail beyond upper, if any
     std::vector<Complex> shared_values;  // its values at this wavenumber
     Real error = 0.0, magnitude = 0.0;  // of the final panels (finish_)
-    // scratch of add_panel_ (kept between panels: no allocation per panel)
+    // scratch of add_panels_ (kept between panels: no allocation per panel)
     std::vector<Real> x, sine, cosine, j;
     std::vector<std::size_t> lanes;
+    std::vector<PendingPanel> pending;
+    // scratch of initial_panels_
+    std::vector<Real> breaks, edges;
+    std::vector<Panel> initial;
+    std::vector<std::size_t> append;
   };
 
   // T(u, y) at the Chebyshev nodes of [0, u_max] and its check against one more point.
@@ -586,7 +601,9 @@ class StripLoadIntegrals {
 
   void initial_panels_(Work& w) const {
     const Real beta = w.beta, b = half_width_, gt = gamma_table_end_(beta);
-    std::vector<Real> s{0.0, 1.0 / b};
+    // (the lists in w's scratch: no allocation per wavenumber)
+    std::vector<Real>& s = w.breaks;
+    s.assign({0.0, 1.0 / b});
     Real first_mapped = std::numeric_limits<Real>::infinity();
     for (Real k : table_.edges())
       if (k > beta) {
@@ -603,14 +620,19 @@ class StripLoadIntegrals {
       s.push_back(w.upper);
     }
     std::sort(s.begin(), s.end());
-    std::vector<Real> edges{w.lower};
+    std::vector<Real>& edges = w.edges;
+    edges.assign(1, w.lower);
     for (Real g : s) {
       if (g <= edges.back() * (1.0 + 1e-13)) continue;
       // End ratio at most 2 away from 0 (the amplitude varies on the scale of gamma there).
       while (edges.back() > 0.0 && g > 2.0 * edges.back() * (1.0 + 1e-13)) edges.push_back(2.0 * edges.back());
       edges.push_back(g);
     }
-    for (std::size_t i = 0; i + 1 < edges.size(); ++i) add_panel_(w, make_panel_(w, edges[i], edges[i + 1]));
+    std::vector<Panel>& panels = w.initial;
+    panels.clear();
+    for (std::size_t i = 0; i + 1 < edges.size(); ++i) panels.push_back(make_panel_(w, edges[i], edges[i + 1]));
+    w.append.assign(panels.size(), std::numeric_limits<std::size_t>::max());
+    add_panels_(w, panels.data(), w.append.data(), panels.size());
     w.tail_start = edges.back();
     w.tail_bound = std::isfinite(w.upper) ? 0.0 : tail_bound_(w, w.tail_start);
   }
@@ -634,9 +656,32 @@ class StripLoadIntegrals {
     return C / pi * (worst + table_.tail_relative_error() * 2.0 * plain);
   }
 
-  // Evaluates panel p (its amplitude, Legendre coefficients, error and contributions) and
-  // stores it at index `slot` (appending if slot == panels.size()).
-  void add_panel_(Work& w, Panel p, std::size_t slot = std::numeric_limits<std::size_t>::max()) const {
+  // Evaluates panels[q] (its amplitude, Legendre coefficients, error and contributions) and
+  // stores it at index slots[q] (appending if that is panels.size() or more), q < count. The
+  // panels are one batch so that the spherical Bessel functions of all their arguments are one
+  // call: Miller's recurrences of different panels then run side by side, where a panel on the
+  // centreline, with one argument, ran its recurrence alone, waiting on its own latency (a
+  // seventh of a strip integral's time).
+  void add_panels_(Work& w, const Panel* panels, const std::size_t* slots, std::size_t count) const {
+    constexpr int n = detail::GaussLegendre::size;
+    w.x.clear();
+    w.sine.clear();
+    w.cosine.clear();
+    w.pending.resize(count);
+    for (std::size_t q = 0; q < count; ++q) w.pending[q] = analyse_panel_(w, panels[q], slots[q]);
+    w.j.resize(n * w.x.size());
+    detail::spherical_bessel_j16(w.x.data(), w.sine.data(), w.cosine.data(), w.x.size(), w.j.data(), w.lanes);
+    for (std::size_t q = 0; q < count; ++q) panel_contributions_(w, w.pending[q]);
+  }
+
+  void add_panel_(Work& w, const Panel& p, std::size_t slot = std::numeric_limits<std::size_t>::max()) const {
+    add_panels_(w, &p, &slot, 1);
+  }
+
+  // add_panels_'s first part for one panel: its coefficients, error and magnitude; the panel
+  // stored at `slot`; the arguments of its Bessel functions appended to w.x (their sines and
+  // cosines to w.sine, w.cosine). Returns what the contributions need.
+  PendingPanel analyse_panel_(Work& w, Panel p, std::size_t slot) const {
     constexpr int n = detail::GaussLegendre::size;
     using Nodes = Eigen::Array<Real, n, 1>;
     const auto& rule = detail::gauss_legendre();
@@ -660,9 +705,11 @@ class StripLoadIntegrals {
     if (p.sinc_form) {
       // sin(u)/u = sum_k (-u^2)^k / (2k+1)!, to k = 11 (u^24/25! < 1e-16 for |u| <= 2; form
       // 1 panels have mid b < 1 and end ratio <= 2, so |u| < 2): no sine per node
+      // (Horner in -u^2 with the reciprocals 1/((2k)(2k+1)) as constants: a division per term
+      // and node was a third of a panel's time)
       const Nodes u2 = (g * b).square();
       factor = Nodes::Constant(1.0);
-      for (int k = 11; k >= 1; --k) factor = 1.0 - u2 / Real((2 * k) * (2 * k + 1)) * factor;
+      for (int k = 11; k >= 1; --k) factor = 1.0 - u2 * (1.0 / Real((2 * k) * (2 * k + 1))) * factor;
       weight_bound = factor.abs();
     } else {
       factor = 1.0 / (2.0 * b * g);
@@ -671,8 +718,8 @@ class StripLoadIntegrals {
     Eigen::Matrix<Real, n, 2> amplitude;
     amplitude.col(0) = (re * factor).matrix();
     amplitude.col(1) = (im * factor).matrix();
-    const Eigen::Map<const Eigen::Matrix<Real, n, n, Eigen::RowMajor>> analysis(&rule.analysis[0][0]);
-    const Eigen::Matrix<Real, n, 2> c2 = analysis.lazyProduct(amplitude);  // small: no GEMM
+    const Eigen::Map<const Eigen::Matrix<Real, n, n>, Eigen::Aligned64> analysis(&rule.by_node[0][0]);
+    const Eigen::Matrix<Real, n, 2> c2 = analysis.lazyProduct(amplitude);  // small: no GEMM; by columns
     std::array<Complex, n> c;
     for (int k = 0; k < n; ++k) c[k] = Complex(c2(k, 0), c2(k, 1));
 
@@ -691,15 +738,12 @@ class StripLoadIntegrals {
     }
     // sum_n c_n int_{-1}^{1} P_n(t) f(m + h t) dt with f = cos(y .) or sin(lambda .):
     // int P_n cos(x t) = 2 (-1)^(n/2) j_n(x) (n even), int P_n sin(x t) = 2 (-1)^((n-1)/2) j_n(x) (n odd).
-    // The signed coefficients once; the j_n of every argument x of the panel at once.
-    std::array<Complex, n> signed_c;
-    for (int k = 0; k < n; ++k) signed_c[k] = ((k / 2) % 2 ? -2.0 : 2.0) * c[k];
+    // The signed coefficients once; the j_n of every argument x of the batch at once.
+    PendingPanel pending{slot, w.x.size(), {}};
+    for (int k = 0; k < n; ++k) pending.signed_c[k] = ((k / 2) % 2 ? -2.0 : 2.0) * c[k];
     // The arguments x, per offset: y h (form 1); b h (form 2, y = 0); (b + y) h and, unless
     // y = b, |b - y| h (form 2). Their sines and cosines (needed where x > 16, the upward
     // recurrence) by angle addition from those of b h and y h.
-    w.x.clear();
-    w.sine.clear();
-    w.cosine.clear();
     const Real bh = b * h;
     const bool any_upward = (b + w.y_max) * h > n;
     const Real sbh = any_upward ? std::sin(bh) : 0.0, cbh = any_upward ? std::cos(bh) : 1.0;
@@ -721,17 +765,27 @@ class StripLoadIntegrals {
         if (y != b) lane(std::abs(b - y) * h, (b > y ? 1.0 : -1.0) * (sbh * cyh - cbh * syh), cbh * cyh + sbh * syh);
       }
     }
-    w.j.resize(n * w.x.size());
-    detail::spherical_bessel_j16(w.x.data(), w.sine.data(), w.cosine.data(), w.x.size(), w.j.data(), w.lanes);
-    std::size_t next_lane = 0;
+    return pending;
+  }
+
+  // add_panels_'s last part for one panel: its contributions at every offset from its
+  // signed coefficients and the Bessel functions of its arguments (w.j from pending.first_lane).
+  void panel_contributions_(Work& w, const PendingPanel& pending) const {
+    constexpr int n = detail::GaussLegendre::size;
+    const Panel& p = w.panels[pending.slot];
+    const Real b = half_width_, h = 0.5 * (p.hi - p.lo), m = 0.5 * (p.hi + p.lo);
+    const std::size_t ny = w.y.size(), slot = pending.slot;
+    const std::array<Complex, n>& signed_c = pending.signed_c;
+    std::size_t next_lane = pending.first_lane;
     const auto moments = [&](Complex& even, Complex& odd) {
       const Real* j = &w.j[n * next_lane++];
       even = odd = 0.0;
       for (int k = 0; k < n; k += 2) even += j[k] * signed_c[k];
       for (int k = 1; k < n; k += 2) odd += j[k] * signed_c[k];
     };
-    // Phases at the panel centre: sin((b +- y) m) and cos((b +- y) m) from those of b m and y m.
-    const Real sb = std::sin(b * m), cb = std::cos(b * m);
+    // Phases at the panel centre: sin((b +- y) m) and cos((b +- y) m) from those of b m and y m
+    // (form 2 only: form 1 has the cosine of y alone).
+    const Real sb = p.sinc_form ? 0.0 : std::sin(b * m), cb = p.sinc_form ? 1.0 : std::cos(b * m);
     for (std::size_t q = 0; q < ny; ++q) {
       Complex even, odd, sum = 0.0;
       const Real y = w.y[q];
@@ -812,8 +866,9 @@ class StripLoadIntegrals {
       Panel left = parent, right = parent;
       left.hi = mid;
       right.lo = mid;
-      add_panel_(w, left, p);
-      add_panel_(w, right);
+      const Panel halves[2] = {left, right};
+      const std::size_t slots[2] = {p, std::numeric_limits<std::size_t>::max()};
+      add_panels_(w, halves, slots, 2);
       const std::size_t r = w.panels.size() - 1;
       account(p, 1.0);
       account(r, 1.0);

@@ -128,8 +128,11 @@ class TabulatedGroundUnderTrack final : public GroundUnderTrack {
     tails_.resize(omegas_.size());
   }
 
-  /// Slowness nodes per lazily built block.
-  static constexpr std::size_t block = 16;
+  /// Slowness nodes per lazily built block. A stencil reads 4 consecutive slownesses, and the
+  /// rest of their block is built with them: a Mk 3 prediction at 60 m/s on a new ground built
+  /// 194k nodes in blocks of 16, 179k in blocks of 8 and 170k in blocks of 4, where the
+  /// bookkeeping of the 42k blocks cost more than the nodes it saved.
+  static constexpr std::size_t block = 8;
 
   const LayeredGroundUnderTrack& exact() const { return *exact_; }
   std::size_t slowness_nodes() const { return slowness_.size(); }
