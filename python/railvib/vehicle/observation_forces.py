@@ -61,6 +61,8 @@ ENGINE_AXLES = 16
 SUBDIVISIONS = 4
 POINTS_PER_DECADE = 160
 
+#: Coupling matrices assembled and inverted at a time (ObservationForces).
+INVERSE_CHUNK = 16
 
 
 class ObservationForces:
@@ -78,11 +80,19 @@ class ObservationForces:
         self._positions = positions
         self._breaks = breaks
         self._inverse_tables = []
+        M = positions.size
         for frequency, values in tables:
             log_grid, pieces = _inverse_grid(frequency, breaks)
             omega = 2.0 * np.pi * np.exp(log_grid)
-            coupling, _ = _core.coupling_matrices(**arguments_at(omega, frequency, values))
-            self._inverse_tables.append((log_grid, pieces, np.linalg.inv(coupling)))
+            inverses = np.empty((omega.size, M, M), dtype=complex)
+            # INVERSE_CHUNK frequencies at a time: all of them at once were a second array
+            # of the inverses' size to assemble and invert (for 30 coaches, 100 MB: its pages'
+            # first touch cost 0.35 s, the assembly itself 0.02 s)
+            for start in range(0, omega.size, INVERSE_CHUNK):
+                chunk = slice(start, start + INVERSE_CHUNK)
+                coupling, _ = _core.coupling_matrices(**arguments_at(omega[chunk], frequency, values))
+                inverses[chunk] = np.linalg.inv(coupling)
+            self._inverse_tables.append((log_grid, pieces, inverses))
 
     def at(self, omega: ArrayLike, wavenumber: ArrayLike) -> list:
         omega = np.ascontiguousarray(omega, dtype=float)
