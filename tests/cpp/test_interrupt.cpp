@@ -84,5 +84,5 @@ TEST(interrupt_counts_the_blocks_of_a_table) {
   table.stiffness(beta, omega, 2, out);
   CHECK(interrupt.planned(WorkUnit::table_blocks) > 0);
   CHECK(interrupt.done(WorkUnit::table_blocks) == interrupt.planned(WorkUnit::table_blocks));
-  CHECK(table.nodes_built() == 16 * interrupt.done(WorkUnit::table_blocks));
+  CHECK(table.nodes_built() == ground::TabulatedGroundUnderTrack::block * interrupt.done(WorkUnit::table_blocks));
 }
