@@ -492,7 +492,6 @@ class StripLoadIntegrals {
     // scratch of initial_panels_
     std::vector<Real> breaks, edges;
     std::vector<Panel> initial;
-    std::vector<std::size_t> append;
   };
 
   // T(u, y) at the Chebyshev nodes of [0, u_max] and its check against one more point.
@@ -631,8 +630,7 @@ class StripLoadIntegrals {
     std::vector<Panel>& panels = w.initial;
     panels.clear();
     for (std::size_t i = 0; i + 1 < edges.size(); ++i) panels.push_back(make_panel_(w, edges[i], edges[i + 1]));
-    w.append.assign(panels.size(), std::numeric_limits<std::size_t>::max());
-    add_panels_(w, panels.data(), w.append.data(), panels.size());
+    add_panels_(w, panels.data(), nullptr, panels.size());
     w.tail_start = edges.back();
     w.tail_bound = std::isfinite(w.upper) ? 0.0 : tail_bound_(w, w.tail_start);
   }
@@ -657,7 +655,8 @@ class StripLoadIntegrals {
   }
 
   // Evaluates panels[q] (its amplitude, Legendre coefficients, error and contributions) and
-  // stores it at index slots[q] (appending if that is panels.size() or more), q < count. The
+  // stores it at index slots[q] (appending if that is panels.size() or more, or if slots is
+  // null), q < count. The
   // panels are one batch so that the spherical Bessel functions of all their arguments are one
   // call: Miller's recurrences of different panels then run side by side, where a panel on the
   // centreline, with one argument, ran its recurrence alone, waiting on its own latency (a
@@ -668,7 +667,8 @@ class StripLoadIntegrals {
     w.sine.clear();
     w.cosine.clear();
     w.pending.resize(count);
-    for (std::size_t q = 0; q < count; ++q) w.pending[q] = analyse_panel_(w, panels[q], slots[q]);
+    constexpr std::size_t append = std::numeric_limits<std::size_t>::max();
+    for (std::size_t q = 0; q < count; ++q) w.pending[q] = analyse_panel_(w, panels[q], slots ? slots[q] : append);
     w.j.resize(n * w.x.size());
     detail::spherical_bessel_j16(w.x.data(), w.sine.data(), w.cosine.data(), w.x.size(), w.j.data(), w.lanes);
     for (std::size_t q = 0; q < count; ++q) panel_contributions_(w, w.pending[q]);
