@@ -38,6 +38,7 @@ $(VENV)/.tools: $(EIGEN_HEADER) constraints.txt
 # The test extra holds everything the tests import, the optional extras included.
 $(VENV)/.installed: $(VENV)/.tools $(SOURCES) constraints.txt
 	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation $(NATIVE_BUILD) ".[$(EXTRAS)]"
+	rm -f $(VENV)/.editable
 	touch $@
 
 setup: $(VENV)/.installed
@@ -54,12 +55,15 @@ test-python: setup
 # source changed (scikit-build-core's editable.rebuild), then `make test-quick` (the suite
 # without the slow end-to-end runs; a few seconds to a minute). `make test` reinstalls the
 # package normally and runs everything.
+# (Its own stamp, .editable: setup's stamp goes, so that the next `make setup` or `make test`
+# installs the package normally again.)
 dev: $(VENV)/.tools
 	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation $(NATIVE_BUILD) -Ceditable.rebuild=true -Ceditable.verbose=false -e ".[$(EXTRAS)]"
-	touch $(VENV)/.installed
+	rm -f $(VENV)/.installed
+	touch $(VENV)/.editable
 
 test-quick: $(VENV)/.tools
-	@[ -f $(VENV)/.installed ] || $(MAKE) --no-print-directory dev
+	@[ -f $(VENV)/.installed ] || [ -f $(VENV)/.editable ] || $(MAKE) --no-print-directory dev
 	$(PY) -m pytest -q -m "not slow"
 
 test-cpp: $(EIGEN_HEADER) $(VENV)/.tools
