@@ -8,7 +8,7 @@ int64 arrays), 1D unless stated; results are new numpy arrays.
 """
 
 from collections.abc import Sequence
-from typing import Any, ClassVar, Optional, TypedDict, Union
+from typing import Any, ClassVar, TypedDict
 
 import numpy
 from numpy.typing import ArrayLike, NDArray

@@ -51,6 +51,7 @@ from .layered_ground import LayeredGround, SingularPointWarning
 from .winkler_foundation import WinklerFoundation
 
 DEFAULT_TOLERANCE = 1e-6
+"""Default relative accuracy of H: far below what a vibration prediction needs (0.1 dB ~ 1e-2)."""
 
 #: Strip-load integrals kept (each holds a kappa-table of G at its frequency, ~0.4 ms to
 #: build): the last ones asked for, per ground, half-width, frequency and tolerance. A
@@ -78,7 +79,7 @@ def _strip_integrals(ground: LayeredGround, omega: float, half_width: float, tol
         while len(_STRIP_INTEGRALS) > STRIP_INTEGRALS_KEPT:
             _STRIP_INTEGRALS.popitem(last=False)
     return integrals
-"""Default relative accuracy of H: far below what a vibration prediction needs (0.1 dB ~ 1e-2)."""
+
 
 Ground = Union[LayeredGround, WinklerFoundation]
 
