@@ -55,10 +55,11 @@ TrackStack make_stack(const std::vector<py::dict>& nodes, const std::vector<std:
 }
 
 IntegrationOptions options_from(Real tolerance, std::optional<Real> step, std::optional<std::size_t> size,
-                                std::size_t max_size) {
+                                std::size_t max_size, bool two_level = true) {
   IntegrationOptions o;
   o.tolerance = tolerance;
   o.max_size = max_size;
+  o.two_level = two_level;
   if (step.has_value() != size.has_value()) throw std::invalid_argument("grid needs both step and size");
   if (step) o.grid = WavenumberGrid{*step, *size};
   return o;
@@ -66,14 +67,19 @@ IntegrationOptions options_from(Real tolerance, std::optional<Real> step, std::o
 
 // One report per load frequency, as arrays.
 struct Reports {
-  std::vector<Real> step, range, scale, step_error, range_error;
-  std::vector<std::size_t> size;
+  std::vector<Real> step, range, scale, step_error, range_error, outer_step, reach;
+  std::vector<std::size_t> size, outer_size;
   std::vector<char> converged;  // not vector<bool>: threads write neighbouring elements
-  explicit Reports(std::size_t n) : step(n), range(n), scale(n), step_error(n), range_error(n), size(n), converged(n) {}
+  explicit Reports(std::size_t n)
+      : step(n), range(n), scale(n), step_error(n), range_error(n), outer_step(n), reach(n), size(n), outer_size(n),
+        converged(n) {}
   void set(std::size_t i, const IntegrationReport& r) {
     step[i] = r.grid.step;
     size[i] = r.grid.size;
-    range[i] = r.grid.range();
+    range[i] = std::max(r.grid.range(), r.outer.range());  // the two-level rule's outer part reaches further
+    outer_step[i] = r.outer.step;
+    outer_size[i] = r.outer.size;
+    reach[i] = r.reach;
     scale[i] = r.scale;
     step_error[i] = r.step_error;
     range_error[i] = r.range_error;
@@ -87,6 +93,9 @@ struct Reports {
     d["scale"] = py::array_t<Real>(scale.size(), scale.data());
     d["step_error"] = py::array_t<Real>(step_error.size(), step_error.data());
     d["range_error"] = py::array_t<Real>(range_error.size(), range_error.data());
+    d["outer_step"] = py::array_t<Real>(outer_step.size(), outer_step.data());
+    d["outer_size"] = py::array_t<std::size_t>(outer_size.size(), outer_size.data());
+    d["reach"] = py::array_t<Real>(reach.size(), reach.data());
     d["converged"] = py::cast(std::vector<bool>(converged.begin(), converged.end()));
     return d;
   }
@@ -234,27 +243,30 @@ void register_track(py::module_& m) {
       .def(
           "rail_receptance",
           [](const MovingLoad& ml, const RealArray& Omega, Real speed, const RealArray& xi, Real tolerance,
-             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size, int threads) {
-            const IntegrationOptions o = options_from(tolerance, step, size, max_size);
+             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size, int threads,
+             bool two_level) {
+            const IntegrationOptions o = options_from(tolerance, step, size, max_size, two_level);
             return at_points(Omega, xi, threads, [&](Real w, const Real* x, std::size_t n, Complex* v, Real* e) {
               return ml.rail_receptance(w, speed, x, n, v, e, o);
             });
           },
           py::arg("Omega"), py::arg("speed"), py::arg("xi"), py::arg("tolerance"), py::arg("step") = py::none(),
           py::arg("size") = py::none(), py::arg("max_size") = std::size_t(1) << 22, py::arg("threads") = 1,
+          py::arg("two_level") = true,
           "w_R(xi) [m/N] for load angular frequencies Omega [rad/s] at speed [m/s]: (values, errors, report)")
       .def(
           "ground_receptance",
           [](const MovingLoad& ml, const RealArray& Omega, Real speed, const RealArray& xi, Real y, Real tolerance,
-             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size, int threads) {
-            const IntegrationOptions o = options_from(tolerance, step, size, max_size);
+             std::optional<Real> step, std::optional<std::size_t> size, std::size_t max_size, int threads,
+             bool two_level) {
+            const IntegrationOptions o = options_from(tolerance, step, size, max_size, two_level);
             return at_points(Omega, xi, threads, [&](Real w, const Real* x, std::size_t n, Complex* v, Real* e) {
               return ml.ground_receptance(w, speed, y, x, n, v, e, o);
             });
           },
           py::arg("Omega"), py::arg("speed"), py::arg("xi"), py::arg("y"), py::arg("tolerance"),
           py::arg("step") = py::none(), py::arg("size") = py::none(), py::arg("max_size") = std::size_t(1) << 22,
-          py::arg("threads") = 1,
+          py::arg("threads") = 1, py::arg("two_level") = true,
           "w_G(xi, y) [m/N]: (values, errors, report)")
       .def(
           "rail_line",

@@ -103,20 +103,28 @@ def fryba_moving_constant_load(xi, speed, bending_stiffness, mass, stiffness, da
     """Deflection [m/N] of an infinite Euler beam on a viscously damped Winkler bed under a unit
     constant load moving at ``speed``, in the moving frame xi = x - c t (Fryba, "Vibration of
     solids and structures under moving loads", 1972/1999, Ch. 9: the same solution in
-    dimensionless form).
+    dimensionless form): :func:`moving_harmonic_load_on_winkler_beam` at Omega = 0."""
+    return moving_harmonic_load_on_winkler_beam(xi, 0.0, speed, bending_stiffness, mass, stiffness, damping)
 
-    EI w'''' + m w.. + c_d w. + k w = delta(x - c t). In the moving frame the transform gives
-    P(beta) w~ = 1 with P = EI beta^4 - m c^2 beta^2 - i c_d c beta + k, and
+
+def moving_harmonic_load_on_winkler_beam(xi, Omega, speed, bending_stiffness, mass, stiffness, damping):
+    """Deflection [m/N] of an infinite Euler beam on a viscously damped Winkler bed under a unit
+    load exp(i Omega t) moving at ``speed``, in the moving frame xi = x - c t.
+
+    EI w'''' + m w.. + c_d w. + k w = exp(i Omega t) delta(x - c t). The moving frame's
+    wavenumber beta is at omega = Omega - beta c in the fixed frame, so the transform gives
+    P(beta) w~ = 1 with P = EI beta^4 - m (Omega - beta c)^2 + i c_d (Omega - beta c) + k, and
     w(xi) = (1/2pi) int exp(i beta xi) / P d beta closes by residues: xi >= 0 over the roots in
     the upper half-plane, i sum exp(i r xi)/P'(r); xi < 0 the lower, -i sum. Roots by numpy
     (companion matrix) in double precision: ~1e-14 relative.
     """
     import numpy as np
 
-    EI, m, k, cd, c = bending_stiffness, mass, stiffness, damping, speed
-    coefficients = [EI, 0.0, -m * c * c, -1j * cd * c, k]
+    EI, m, k, cd, c, W = bending_stiffness, mass, stiffness, damping, speed, Omega
+    # P in powers of beta: EI b^4 - m c^2 b^2 + (2 m W c - i c_d c) b + (k - m W^2 + i c_d W)
+    coefficients = [EI, 0.0, -m * c * c, 2 * m * W * c - 1j * cd * c, k - m * W * W + 1j * cd * W]
     roots = np.roots(coefficients)
-    dP = 4 * EI * roots**3 - 2 * m * c * c * roots - 1j * cd * c
+    dP = 4 * EI * roots**3 - 2 * m * c * c * roots + coefficients[3]
     xi = np.atleast_1d(np.asarray(xi, dtype=float))
     out = np.zeros(xi.shape, dtype=complex)
     for r, d in zip(roots, dP):

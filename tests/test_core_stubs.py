@@ -252,7 +252,7 @@ def test_the_module_has_what_python_uses(runtime):
                                                                ("damping", NO_DEFAULT)]]
     assert runtime["ThinLayerModel"][1]["omega"][0] == "property"
     assert runtime["TabulatedGroundUnderTrack"][1]["block_size"][0] == "attribute"
-    assert runtime["TrackGround"][1]["rail_receptance"][1][0][-1] == ("threads", 1)
+    assert runtime["TrackGround"][1]["rail_receptance"][1][0][-1] == ("two_level", True)
     assert runtime["dispersion_secular"][0] == "function"
 
 

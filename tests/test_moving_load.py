@@ -12,7 +12,8 @@ from scipy.integrate import quad
 
 import railvib as rv
 import railvib.track.track_ground as track_ground
-from analytical_solutions import fryba_moving_constant_load, winkler_beam_static_deflection
+from analytical_solutions import (fryba_moving_constant_load, moving_harmonic_load_on_winkler_beam,
+                                  winkler_beam_static_deflection)
 from reference_quadrature import locate_zero, moving_rail_stiffness, rail_receptance_reference
 
 TWO_PI = 2 * math.pi
@@ -402,3 +403,72 @@ def test_slab_forces_near_the_pole_agree_with_the_reference(slab, monkeypatch):
     monkeypatch.setattr(model, "rail_receptance_table", lambda frequency, speed, threads=1: table)
     reference = model.wheel_rail_response(list(SLAB_FREQUENCIES), SLAB_SPEED, roughness_amplitude=1.0).force
     assert np.all(np.abs(forces - reference) <= 1e-4 * np.abs(reference).max(axis=1, keepdims=True))
+
+
+# --------------------------------------------------------------- the two-level rule (far points)
+
+def _train_distances(coaches):
+    """The distinct contact distances of a train of Mk 3-like coaches 23 m apart [m]."""
+    a = np.concatenate([MK3_CONTACTS - 23.0 * k for k in range(coaches)])
+    return np.unique(a[:, None] - a[None, :])
+
+
+def _both_rules(tg, frequency, speed, x, tolerance):
+    """(values, errors, report) of the engine's automatic rule and of the plain rule alone."""
+    engine = tg._moving(speed)
+    args = dict(Omega=np.atleast_1d(TWO_PI * np.asarray(frequency, dtype=float)), speed=speed, xi=x,
+                tolerance=tolerance)
+    return engine.rail_receptance(**args), engine.rail_receptance(**args, two_level=False)
+
+
+@pytest.mark.parametrize("frequency", [0.0, 30.0, 70.0])
+@pytest.mark.parametrize("speed", [20.0, 60.0])
+def test_two_level_rule_at_a_trains_distances_against_the_closed_form(frequency, speed):
+    # A beam on a soft bed (k = 1e7 N/m^2, 2 % of critical damping: cut-on at 65 Hz, so at
+    # 70 Hz its waves still carry 1e-2 of w(0) 100 m out) at the 10-coach train's 171
+    # distances, out to 226 m: the points are far enough apart for the two-level rule
+    # (outer_size > 0), and every value is within the returned estimate of the closed form
+    # (roots of the quartic: ~1e-14), the estimate within the tolerance asked (1e-6 of max |w|).
+    damping = 2 * 0.02 * math.sqrt(1e7 * MASS)
+    tg = rv.TrackGround(rv.TrackStack([rv.Beam(EI, MASS, 0.0)], contact_width=1.0), rv.WinklerFoundation(1e7, damping))
+    x = _train_distances(10)
+    (values, errors, report), _ = _both_rules(tg, frequency, speed, x, 1e-6)
+    exact = moving_harmonic_load_on_winkler_beam(x, TWO_PI * frequency, speed, EI, MASS, 1e7, damping)
+    assert report["outer_size"][0] > 0 and report["converged"][0]
+    assert np.all(np.abs(values[0] - exact) <= errors[0])
+    assert errors[0].max() <= 1e-6 * np.abs(exact).max()
+
+
+def test_two_level_rule_declines_a_wave_beyond_its_reach():
+    # At 150 Hz the soft bed's beam waves (2 % damping) run out past 200 m at ~0.3 of w(0), and
+    # part of them lies in the taper: the outer part's cut stays above its share of the
+    # tolerance at every reach, so the engine keeps the plain rule, bit for bit (outer_size 0).
+    damping = 2 * 0.02 * math.sqrt(1e7 * MASS)
+    tg = rv.TrackGround(rv.TrackStack([rv.Beam(EI, MASS, 0.0)], contact_width=1.0), rv.WinklerFoundation(1e7, damping))
+    x = _train_distances(10)
+    (values, _, report), (plain, _, _) = _both_rules(tg, 150.0, 20.0, x, 1e-6)
+    assert report["outer_size"][0] == 0 and np.array_equal(values, plain)
+
+
+def test_two_level_rule_agrees_with_the_plain_rule_on_the_layered_ground():
+    # The heavier track on the Table 2 ground (k_G table), 60 m/s, the 10-coach distances,
+    # at the coupling's tolerance (1e-4): the two rules are independent discretisations, so
+    # they must agree within the sum of their estimates, at every point (measured over
+    # 0.5-200 Hz at 25, 60 and 83 m/s, 10 and 30 coaches: within 18 % of it). Above ~30 Hz
+    # at 60 m/s Omega/c lies too far out for the taper and the plain rule is kept.
+    tg = rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004"))
+    x = _train_distances(10)
+    frequencies = [2.0, 10.0, 20.0, 80.0]
+    (values, errors, report), (plain, plain_errors, _) = _both_rules(tg, frequencies, 60.0, x, 1e-4)
+    assert list(report["outer_size"] > 0) == [True, True, True, False]
+    assert all(report["converged"])
+    assert np.all(np.abs(values - plain) <= errors + plain_errors)
+    assert np.array_equal(values[3], plain[3])
+
+
+def test_a_coach_keeps_the_plain_rule():
+    # One coach's distances (out to 18.6 m) are too close together for the two-level rule:
+    # the same numbers as the plain rule, bit for bit.
+    tg = lighter_on_winkler()
+    (values, _, report), (plain, _, _) = _both_rules(tg, [5.0, 40.0], 40.0, _train_distances(1), 1e-6)
+    assert np.all(report["outer_size"] == 0) and np.array_equal(values, plain)

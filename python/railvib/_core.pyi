@@ -16,12 +16,15 @@ from numpy.typing import ArrayLike, NDArray
 class _IntegrationReport(TypedDict):
     """What the wavenumber integration did, one entry per load frequency."""
 
-    step: NDArray[numpy.float64]  # wavenumber step h [rad/m]
-    size: NDArray[numpy.uint64]  # number of cells N
-    range: NDArray[numpy.float64]  # half-width N h / 2 [rad/m]
+    step: NDArray[numpy.float64]  # wavenumber step h [rad/m] (the two-level rule: its inner part's)
+    size: NDArray[numpy.uint64]  # number of cells N (the two-level rule: its inner part's)
+    range: NDArray[numpy.float64]  # half-width N h / 2 [rad/m] (the two-level rule: its outer part's)
     scale: NDArray[numpy.float64]  # max |w| [m/N]
     step_error: NDArray[numpy.float64]  # [m/N]
     range_error: NDArray[numpy.float64]  # [m/N]
+    outer_step: NDArray[numpy.float64]  # the two-level rule's outer step [rad/m], 0 for the plain rule
+    outer_size: NDArray[numpy.uint64]  # its outer part's cells, 0 for the plain rule
+    reach: NDArray[numpy.float64]  # |xi| [m] within which its outer part is added, 0 for the plain rule
     converged: list[bool]
 
 class LayeredGround:
@@ -83,9 +86,10 @@ class TrackGround:
         size: int | None = None,
         max_size: int = 4194304,
         threads: int = 1,
+        two_level: bool = True,
     ) -> tuple[NDArray[numpy.complex128], NDArray[numpy.float64], _IntegrationReport]:
         """w_R(xi) [m/N] for load angular frequencies Omega [rad/s] at speed [m/s]: (values, errors, report),
-        values and errors (n_Omega, n_xi)"""
+        values and errors (n_Omega, n_xi); two_level=False: the plain rule even for points far apart"""
     def ground_receptance(
         self,
         Omega: ArrayLike,
@@ -97,6 +101,7 @@ class TrackGround:
         size: int | None = None,
         max_size: int = 4194304,
         threads: int = 1,
+        two_level: bool = True,
     ) -> tuple[NDArray[numpy.complex128], NDArray[numpy.float64], _IntegrationReport]:
         """w_G(xi, y) [m/N]: (values, errors, report), values and errors (n_Omega, n_xi)"""
     def rail_line(

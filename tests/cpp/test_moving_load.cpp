@@ -59,15 +59,18 @@ std::vector<Complex> polynomial_roots(const std::vector<Complex>& a) {
   return r;
 }
 
-// Fryba's beam on a damped Winkler bed under a moving constant load P = 1 (moving frame):
-// EI w'''' - ... : w(xi) = (1/2pi) int exp(i beta xi) / P(beta) d beta, with
-// P(beta) = EI beta^4 - m c^2 beta^2 - i c_d c beta + k (omega = -beta c). Closed by residues:
-// xi >= 0 in the upper half-plane, i sum exp(i r xi)/P'(r); xi < 0 the lower, -i sum.
-Complex fryba(Real EI, Real m, Real k, Real cd, Real c, Real xi) {
-  const std::vector<Complex> a{k, Complex(0.0, -cd * c), -m * c * c, 0.0, EI};
+// Fryba's beam on a damped Winkler bed under a moving load exp(i Omega t) (moving frame; Omega =
+// 0 by default, Fryba's constant load): w(xi) = (1/2pi) int exp(i beta xi) / P(beta) d beta with
+// omega = Omega - beta c and P(beta) = EI beta^4 - m omega^2 + i c_d omega + k
+//   = EI beta^4 - m c^2 beta^2 + (2 m Omega c - i c_d c) beta + k - m Omega^2 + i c_d Omega.
+// Closed by residues: xi >= 0 in the upper half-plane, i sum exp(i r xi)/P'(r); xi < 0 the
+// lower, -i sum.
+Complex fryba(Real EI, Real m, Real k, Real cd, Real c, Real xi, Real Omega = 0.0) {
+  const std::vector<Complex> a{Complex(k - m * Omega * Omega, cd * Omega), Complex(2.0 * m * Omega * c, -cd * c),
+                               -m * c * c, 0.0, EI};
   Complex w = 0.0;
   for (const Complex r : polynomial_roots(a)) {
-    const Complex dp = 4.0 * EI * r * r * r - 2.0 * m * c * c * r + Complex(0.0, -cd * c);
+    const Complex dp = 4.0 * EI * r * r * r - 2.0 * m * c * c * r + a[1];
     if (xi >= 0.0 && r.imag() > 0.0) w += I * std::exp(I * r * xi) / dp;
     if (xi < 0.0 && r.imag() < 0.0) w -= I * std::exp(I * r * xi) / dp;
   }
@@ -330,6 +333,37 @@ TEST(near_real_poles_converge_on_a_small_grid) {
       worst = std::max(worst, std::abs(line.values[i] - fryba(EI, m, k, cd, c, line.xi[i])));
     CHECK(worst <= 1e-6 * top);
   }
+}
+
+TEST(two_level_rule_at_a_trains_distances) {
+  // A beam on a soft bed (k = 1e7 N/m^2, 2 % of critical damping, cut-on at 65 Hz) under a
+  // load at 70 Hz moving at 60 m/s, at the distinct distances of ten 4-axle coaches 23 m apart
+  // (out to 226 m, where the beam's waves still carry ~1e-2 of w(0)): the engine takes the
+  // two-level rule (an outer part, a reach), every value is within its estimate of the
+  // closed form, and the estimate within the tolerance asked; the plain rule (two_level off)
+  // agrees within the sum of the two estimates.
+  const Real EI = 6.4e6, m = 60.0, k = 1e7, cd = 2.0 * 0.02 * std::sqrt(k * m), c = 60.0, Omega = 2.0 * pi * 70.0;
+  const MovingLoad ml(std::make_shared<TrackGroundCoupling>(
+      TrackStack({StackNode{{EulerBeam{EI, m, 0.0}}, 0.0}}, {}), std::make_shared<ground::WinklerFoundation>(k, cd)));
+  std::vector<Real> axles, xi;
+  for (int coach = 0; coach < 10; ++coach)
+    for (Real a : {9.3, 6.7, -6.7, -9.3}) axles.push_back(a - 23.0 * coach);
+  for (Real a : axles)
+    for (Real b : axles) xi.push_back(a - b);
+  const std::size_t n = xi.size();
+  std::vector<Complex> w(n), plain(n);
+  std::vector<Real> err(n), plain_err(n);
+  IntegrationOptions o;
+  const auto report = ml.rail_receptance(Omega, c, xi.data(), n, w.data(), err.data(), o);
+  CHECK(report.converged && report.outer.size > 0 && report.reach > 0.0);
+  Real top = 0.0;
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, std::abs(fryba(EI, m, k, cd, c, xi[i], Omega)));
+  for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(w[i] - fryba(EI, m, k, cd, c, xi[i], Omega)) <= err[i]);
+  CHECK(report.error() <= o.tolerance * top);
+  o.two_level = false;
+  const auto single = ml.rail_receptance(Omega, c, xi.data(), n, plain.data(), plain_err.data(), o);
+  CHECK(single.outer.size == 0);
+  for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(w[i] - plain[i]) <= err[i] + plain_err[i]);
 }
 
 TEST(bad_load_input_throws) {

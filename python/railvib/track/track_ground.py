@@ -72,7 +72,9 @@ class MovingLoadResult:
     and the same at every point of one frequency (the largest ``|w_h - w_2h|`` over the points
     and the load's own, plus the error of the modelled tail beyond the range). Per load
     frequency: the grid of the result (``wavenumber_step`` [rad/m], ``wavenumber_range``
-    [rad/m], ``grid_size``) and whether the tolerance was met (``converged``).
+    [rad/m], ``grid_size``) and whether the tolerance was met (``converged``). For points far
+    apart (a train's contact distances) the rule may be two-level (docs/model.md, section 7):
+    the step and size are then its inner part's, the range its outer part's.
     """
 
     values: np.ndarray

@@ -41,6 +41,22 @@
 /// halving the step reuses the fine samples and sums as the new coarse rule, doubling the
 /// range samples and sums only the new outer half.
 ///
+/// Points far apart: the two-level rule. A train's axle distances reach hundreds of metres,
+/// and the step must keep the aliases of the farthest one away (first grid: 2pi/h > 4 x the
+/// distance), so the plain rule's samples grow with the train over the whole range, ~8-16
+/// beta_s. But what reaches far along the track lives at small |beta| (the waves the track and
+/// ground carry); beyond a few beta_s, K_R is the rail's bending and its transform is short-
+/// ranged. So F = tau F + (1 - tau) F, tau a smooth step (C-infinity) from 1 to 0 over a few
+/// beta_s: the inner part tau F on the fine step over its own short range only (no tail: it
+/// is zero beyond), the outer part (1 - tau) F on the step of a short reach over the whole
+/// range, added at the points within the reach. Each part is a rule of its own, adapted and
+/// estimated as above; what the outer part leaves beyond the reach (the cut) is measured on
+/// its FFT line from the reach to twice it and doubles the reach until small (docs/model.md,
+/// section 7; MovingLoad::two_level). On the 171 and 531 distances of 10 and 30 Mk 3 coaches
+/// (Table 2 ground, heavier track, 25-83 m/s, 0.5-200 Hz) it is used wherever Omega/c is
+/// within ~1.7 beta_s, takes about half the plain rule's samples there, and agrees with it to
+/// within 18 % of the sum of their error estimates.
+///
 /// Points or lines. At a handful of points (contact offsets, receivers) the sum is done
 /// directly, O(N) per point (Horner in exp(i h xi)), exact for the discretised integral, with
 /// no interpolation error to estimate; the 9 offsets of a 4-axle coach on N = 4096 cost ~0.1 ms. A whole
@@ -84,6 +100,8 @@ struct IntegrationOptions {
   std::optional<WavenumberGrid> grid;
   /// Largest N the adaptation may reach.
   std::size_t max_size = std::size_t(1) << 22;
+  /// Points far apart may use the two-level rule (the file's header); false: the plain rule.
+  bool two_level = true;
 };
 
 /// @brief What the integration did and how accurate it is.
@@ -94,6 +112,9 @@ struct IntegrationReport {
   Real step_error = 0.0;   ///< max |w_h - w_2h| over the outputs [m/N]
   Real range_error = 0.0;  ///< error of the modelled tail [m/N] (inf if the integrand is not decaying)
   bool converged = false;  ///< both errors <= tolerance/2 * scale
+  /// The two-level rule's outer part (size 0: the plain rule) and the reach [m] it is added within.
+  WavenumberGrid outer;
+  Real reach = 0.0;
   Real error() const { return step_error + range_error; }
 };
 
@@ -154,6 +175,8 @@ struct Features {
   Real beta_jump = 0.0;
   bool jump = false;
   bool log_singular = false;
+  /// The integrand is zero beyond the range (the inner part of the two-level rule): no tail.
+  bool compact = false;
 };
 
 inline void locate_features(Rule& r, const Features& f) {
@@ -390,6 +413,10 @@ inline TailFit fit_tail(const Rule& r, const Features& f) {
   const std::size_t idx[2][3] = {{0, n / 4, 3 * n / 8}, {n - 1, 3 * n / 4, 5 * n / 8}};  // end, B/2, B/4
   for (int s = 0; s < 2; ++s) {
     auto& side = t.side[s];
+    if (f.compact) {  // nothing beyond the range: a zero tail, known exactly
+      side = TailFit::Side{Complex(0.0), 1.0, 1.0, 2.0, 2.0, 0.0, s == 0 ? -1.0 : 1.0, false};
+      continue;
+    }
     const Real b0 = std::abs(r.beta(idx[s][0])), b1 = std::abs(r.beta(idx[s][1])), b2 = std::abs(r.beta(idx[s][2]));
     const Real f0 = std::abs(r.samples[idx[s][0]]), f1 = std::abs(r.samples[idx[s][1]]),
                f2 = std::abs(r.samples[idx[s][2]]);
@@ -656,10 +683,13 @@ struct Measured {
 /// all == false it may look at a representative subset of the outputs only (many points),
 /// and the loop measures with all == true before it stops, refining further if that says so.
 /// `denominator` (K with F = N/K) locates the poles the fine rule cannot resolve, looked for
-/// whenever the fine rule has new samples; both rules remove their aliases.
+/// whenever the fine rule has new samples; both rules remove their aliases. The targets are
+/// relative to max(scale, scale_floor): a part of the two-level rule is held to the scale of
+/// the whole response, not to its own.
 template <class Measure>
 IntegrationReport integrate(const Integrand& F, const Integrand& denominator, const Features& features,
-                            WavenumberGrid start, bool adapt, const IntegrationOptions& options, Measure&& measure) {
+                            WavenumberGrid start, bool adapt, const IntegrationOptions& options, Measure&& measure,
+                            Real scale_floor = 0.0) {
   Rule fine = make_rule(F, start.step, start.size, features);
   Rule coarse = make_rule(F, 2.0 * start.step, start.size / 2, features);
   std::vector<Pole> poles;
@@ -675,7 +705,7 @@ IntegrationReport integrate(const Integrand& F, const Integrand& denominator, co
     check_interrupt();  // each pass samples up to N new wavenumbers and sums them
     Measured m = measure(fine, coarse, all);
     const auto met = [&](const Measured& x) {
-      const Real target = 0.5 * options.tolerance * x.scale;
+      const Real target = 0.5 * options.tolerance * std::max(x.scale, scale_floor);
       return x.range_error <= target && x.step_error <= target;
     };
     if (!all && (met(m) || !adapt || 2 * fine.size > options.max_size)) {
@@ -687,7 +717,7 @@ IntegrationReport integrate(const Integrand& F, const Integrand& denominator, co
     report.scale = m.scale;
     report.step_error = m.step_error;
     report.range_error = m.range_error;
-    const Real target = 0.5 * options.tolerance * m.scale;
+    const Real target = 0.5 * options.tolerance * std::max(m.scale, scale_floor);
     const bool range_ok = report.range_error <= target, step_ok = m.step_error <= target;
     report.converged = range_ok && step_ok;
     if (!adapt || report.converged || 2 * fine.size > options.max_size) break;
@@ -701,6 +731,43 @@ IntegrationReport integrate(const Integrand& F, const Integrand& denominator, co
     look_for_poles();
   }
   return report;
+}
+
+/// The split of the two-level rule: tau(beta) = 1 for |beta| <= start, 0 for |beta| >= end,
+/// and between them the smooth step tau = g(1 - t) / (g(t) + g(1 - t)), g(t) = exp(-1/t),
+/// t = (|beta| - start)/(end - start). All its derivatives vanish at both ends, so each part's
+/// transform falls faster than any power of |xi| beyond its own structure (a cosine step,
+/// C1 only, left a |xi|^-3 tail that took the outer part ~50 m out at tolerance 1e-6).
+struct Taper {
+  Real start = 0.0, end = 0.0;
+  Real inner(Real beta) const {
+    const Real a = std::abs(beta);
+    if (a <= start) return 1.0;
+    if (a >= end) return 0.0;
+    const Real t = (a - start) / (end - start);
+    const Real up = std::exp(-1.0 / t), down = std::exp(-1.0 / (1.0 - t));
+    return down / (up + down);
+  }
+};
+
+/// tau F (inner) or (1 - tau) F, with F evaluated only where its factor is not zero.
+inline Integrand tapered(const Integrand& F, Taper taper, bool inner) {
+  return [F, taper, inner](const Real* beta, std::size_t n, Complex* out) {
+    std::vector<Real> at, factor;
+    std::vector<std::size_t> index;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Real t = inner ? taper.inner(beta[i]) : 1.0 - taper.inner(beta[i]);
+      out[i] = Complex(0.0);
+      if (t > 0.0) {
+        at.push_back(beta[i]);
+        factor.push_back(t);
+        index.push_back(i);
+      }
+    }
+    std::vector<Complex> values(at.size());
+    if (!at.empty()) F(at.data(), at.size(), values.data());
+    for (std::size_t k = 0; k < at.size(); ++k) out[index[k]] = factor[k] * values[k];
+  };
 }
 
 inline void check_finite(Real value, const char* name, bool non_negative) {
@@ -858,9 +925,37 @@ class MovingLoad {
       at[i + 1] = xi[i];
       distance = std::max(distance, std::abs(xi[i]));
     }
-    const WavenumberGrid start = options.grid ? *options.grid : first_grid(Omega, speed, distance, 0.0);
     const detail::Features feat = features(Omega, speed);
-    std::vector<Complex> wf(n + 1), wc(n + 1);
+    std::vector<Complex> w;
+    IntegrationReport report;
+    if (options.grid || !options.two_level || !two_level(F, Omega, speed, feat, at, distance, options, w, report)) {
+      const WavenumberGrid start = options.grid ? *options.grid : first_grid(Omega, speed, distance, 0.0);
+      report = rule_at(F, Omega, speed, feat, start, !options.grid, options, at, w, 0.0);
+    }
+    // One absolute bound for all points: pointwise |w_h - w_2h| can be small by coincidence at
+    // a point far from the load (convergence not yet monotone there), the maximum over the
+    // points (which include the load's own, xi = 0) is not.
+    for (std::size_t i = 0; i < n; ++i) {
+      values[i] = w[i + 1];
+      if (errors) errors[i] = report.error();
+    }
+    return report;
+  }
+
+  // What rule_at hands the fine rule and its tail to whenever it forms the values everywhere.
+  using FineRule = std::function<void(const detail::Rule&, const detail::TailFit&)>;
+
+  // One rule (the plain one, or a part of the two-level one) at the points `at` (at[0] = 0:
+  // the response under the load is in the scale), its values in wf; the targets relative to
+  // max(scale, scale_floor); `final` (if given) sees the fine rule each time the values are
+  // formed everywhere, the last time on the rule of the result.
+  IntegrationReport rule_at(const Integrand& F, Real Omega, Real speed, const detail::Features& feat,
+                            WavenumberGrid start, bool adapt, const IntegrationOptions& options,
+                            const std::vector<Real>& at, std::vector<Complex>& wf, Real scale_floor,
+                            const FineRule& final = nullptr) const {
+    const std::size_t n = at.size() - 1;
+    wf.resize(n + 1);
+    std::vector<Complex> wc(n + 1);
     std::vector<Real> range(n + 1), unused(n + 1);
     // The estimate |w_h - w_2h| looks at up to `probes` outputs: xi = 0 (which sets the scale)
     // and points spread over the sorted |xi| (the largest included, where the aliases of the
@@ -880,6 +975,7 @@ class MovingLoad {
     std::vector<Real> probe_range;
     auto measure = [&](detail::Rule& fine, detail::Rule& coarse, bool all) {
       detail::Measured m{0.0, 0.0, 0.0};
+      if (all && final) final(fine, detail::fit_tail(fine, feat));
       if (subset.empty()) {  // few outputs: both rules at all of them
         detail::point_values(fine, detail::fit_tail(fine, feat), at.data(), n + 1, wf.data(), range.data());
         detail::point_values(coarse, detail::fit_tail(coarse, feat), at.data(), n + 1, wc.data(), unused.data());
@@ -910,15 +1006,106 @@ class MovingLoad {
       }
       return m;
     };
-    const IntegrationReport report = detail::integrate(F, denominator(Omega, speed), feat, start, !options.grid, options, measure);
-    // One absolute bound for all points: pointwise |w_h - w_2h| can be small by coincidence at
-    // a point far from the load (convergence not yet monotone there), the maximum over the
-    // points (which include the load's own, xi = 0) is not.
-    for (std::size_t i = 0; i < n; ++i) {
-      values[i] = wf[i + 1];
-      if (errors) errors[i] = report.error();
+    return detail::integrate(F, denominator(Omega, speed), feat, start, adapt, options, measure, scale_floor);
+  }
+
+  // The two-level rule for points far apart (the file's header). True with w and report
+  // filled, or false: the points are too close together for it to pay (the farthest within
+  // 8 first reaches), the jump at Omega/c lies too far out (then the inner part would reach
+  // half the plain rule's first range, 8 beta_s, and its outer part 4 times further for a
+  // clean tail: no saving), or the outer part still reaches past a quarter of the farthest
+  // point; the caller then uses the plain rule.
+  //
+  // The taper runs from 2 beta_s to 3 beta_s (beta_s the characteristic wavenumber), or from
+  // Omega/c + beta_s if that is further out, and is then stretched to the power-of-two range
+  // the inner grid gets. Below it lie the waves that travel along the track, the reason for
+  // the fine step; beyond it K_R is dominated by the rail's bending and the outer part's
+  // transform is short-ranged. The jump at Omega/c stays inside the inner part: in the outer
+  // one its |xi|^-1 transform would carry the reach out to the farthest point. The first
+  // reach is 4 pi/beta_s (4 pi over the unstretched taper's width); the reach doubles while
+  // the cut is above 2.5 % of the tolerance.
+  //
+  // The budget, against the plain rule's tolerance/2 for each kind of error: the inner part
+  // at 0.8 x tolerance (0.4 each), the outer part at 0.1 x tolerance relative to the inner
+  // part's scale (0.05 each), and twice the measured cut (at most 0.05) added to the range
+  // error: at most tolerance/2 each in all.
+  bool two_level(const Integrand& F, Real Omega, Real speed, const detail::Features& feat, const std::vector<Real>& at,
+                 Real distance, const IntegrationOptions& options, std::vector<Complex>& w,
+                 IntegrationReport& report) const {
+    const Real beta_s = characteristic_wavenumber(Omega, speed);
+    const Real first_reach = 4.0 * pi / beta_s;
+    if (distance < 8.0 * first_reach) return false;
+    const Real taper_start = std::max(2.0 * beta_s, feat.jump ? feat.beta_jump + beta_s : 0.0);
+    if (1.5 * taper_start > 4.0 * beta_s) return false;
+    // the inner part: the plain rule's first step, its range a power of two of steps at or
+    // beyond the taper's end, and the taper stretched to that range (no sums over zeros)
+    const Real step = first_grid(Omega, speed, distance, 0.0).step;
+    const WavenumberGrid inner_grid{step, detail::power_of_two_at_least(2.0 * 1.5 * taper_start / step)};
+    const detail::Taper taper{inner_grid.range() * (2.0 / 3.0), inner_grid.range()};
+    detail::Features compact = feat;
+    compact.compact = true;
+    IntegrationOptions part = options;
+    part.tolerance = 0.8 * options.tolerance;
+    const IntegrationReport inner =
+        rule_at(detail::tapered(F, taper, true), Omega, speed, compact, inner_grid, true, part, at, w, 0.0);
+    part.tolerance = 0.1 * options.tolerance;
+    std::vector<Real> near;
+    std::vector<std::size_t> which;
+    std::vector<Complex> v;
+    Eigen::FFT<Real> fft;
+    std::vector<Complex> line;
+    std::vector<Real> line_range;
+    for (Real reach = first_reach; 4.0 * reach <= distance; reach *= 2.0) {
+      near.assign(1, 0.0);
+      which.clear();
+      for (std::size_t i = 1; i < at.size(); ++i)
+        if (std::abs(at[i]) <= reach) {
+          near.push_back(at[i]);
+          which.push_back(i);
+        }
+      // the cut: the largest |outer part| for reach <= |xi| <= 2 reach, on the FFT line of the
+      // outer rule (spacing pi/B <= pi/(2 x the taper's end): ~4 points per period of the
+      // fastest beat between the taper's waves; measured, they beat by 5x within a metre)
+      Real cut = 0.0;
+      // (the line without its tail, which is added where it is looked at only: most of the
+      // line is beyond the window, and the tail is the costliest part of a line point)
+      const FineRule measure_cut = [&](const detail::Rule& fine, const detail::TailFit& tail) {
+        detail::TailFit no_tail = tail;
+        for (auto& side : no_tail.side) side.amplitude = Complex(0.0);
+        no_tail.decaying = true;
+        detail::fft_line(fine, no_tail, fft, line, line_range);
+        const Real dxi = 2.0 * pi / (static_cast<Real>(fine.size) * fine.step);
+        cut = 0.0;
+        for (std::size_t m = 0; m < fine.size; ++m) {
+          const Real x = (static_cast<Real>(m) - 0.5 * static_cast<Real>(fine.size)) * dxi;
+          Real unused = 0.0;
+          if (std::abs(x) >= reach && std::abs(x) <= 2.0 * reach)
+            cut = std::max(cut, std::abs(line[m] + detail::tail_value(tail, x, unused)));
+        }
+      };
+      // the outer part's first grid as first_grid's for points out to 2 x the reach, with
+      // the taper's start for beta_s; its range at least 4 x the taper's end, so that the
+      // tail fit's last two octaves are clear of the taper
+      const Real outer_step = pi / (2.0 * (2.0 * reach + 16.0 * pi / taper.start));
+      const WavenumberGrid outer_grid{
+          outer_step, detail::power_of_two_at_least(2.0 * std::max(8.0 * beta_s, 2.0 * taper.end) / outer_step)};
+      const IntegrationReport outer = rule_at(detail::tapered(F, taper, false), Omega, speed, feat, outer_grid, true,
+                                              part, near, v, inner.scale, measure_cut);
+      if (cut > 0.025 * options.tolerance * inner.scale) continue;
+      w[0] += v[0];
+      for (std::size_t k = 0; k < which.size(); ++k) w[which[k]] += v[k + 1];
+      report = inner;
+      report.outer = outer.grid;
+      report.reach = reach;
+      report.scale = 0.0;
+      for (const Complex& x : w) report.scale = std::max(report.scale, std::abs(x));
+      report.step_error = inner.step_error + outer.step_error;
+      report.range_error = inner.range_error + outer.range_error + 2.0 * cut;
+      const Real target = 0.5 * options.tolerance * report.scale;
+      report.converged = inner.converged && outer.converged && report.step_error <= target && report.range_error <= target;
+      return true;
     }
-    return report;
+    return false;
   }
 
   ResponseLine line(const Integrand& F, Real Omega, Real speed, Real half_length, Real max_spacing,
