@@ -118,6 +118,7 @@ from ..axle_distances import distinct_axle_distances
 from ..lagrange import lagrange_weights
 from ..checks import finite_array, finite_number
 from ..cores import available_cores, one_blas_thread
+from ..memory import without_huge_page_advice
 from ..conventions import REFERENCE_VELOCITY, TWO_PI
 from ..ground.layered_ground import LayeredGround
 from ..ground.under_track import MAXIMUM_SPEED
@@ -1121,7 +1122,9 @@ def predict(model: CoupledModel, speed: float, distances: ArrayLike, roughness: 
     warn_incomplete_coverage(coverage, bands, c, roughness)
     warn_receivers_on_track(y, 0.5 * model.track_ground.track.as_stack().contact_width)
     regime = speed_regime(ground, c)
-    with one_blas_thread():   # the threads are ours: numpy's BLAS on one (railvib/cores.py says why)
+    # the threads are ours: numpy's BLAS on one (railvib/cores.py says why); and the large
+    # arrays of a long train without numpy's huge-page advice (railvib/memory.py says why)
+    with one_blas_thread(), without_huge_page_advice():
         spectra = _spectra(model, c, y, roughness, bands, settings, _slowest_wave_speed(ground))
     frequency, dynamic, quasi, timing = spectra.frequency, spectra.dynamic, spectra.quasi, spectra.timing
     ground_table_cache.save()  # the k_G nodes this prediction added, for the next run

@@ -119,24 +119,31 @@ def _products(inverses, first, weights, negative, e) -> np.ndarray:
     """What the engine's interpolated_observation_forces computes node by node, for many axles:
     the nodes grouped by their stencil's first row, each group one matrix product (BLAS).
     negative: Omega < 0 (n,); e: e* (n, M)."""
-    # C(-|Omega|) = conj C(|Omega|): C^-T(Omega) e* = conj(C(|Omega|)^-T conj(e*))
-    v = np.where(negative[:, None], np.conj(e), e)
     M = e.shape[1]
     order = np.argsort(first, kind="stable")
-    first = first[order]
+    first, e, negative, weights = first[order], e[order], negative[order], weights[order]
+    # C(-|Omega|) = conj C(|Omega|): C^-T(Omega) e* = conj(C(|Omega|)^-T conj(e*))
+    v = e.copy()
+    np.conjugate(v, out=v, where=negative[:, None])
     # (C^-T v)^T = v^T C^-1: the stencil's four rows weighted, [w_0 v, .., w_3 v] against the
-    # four inverses stacked, one product for the nodes of each stencil (in the stencils' order)
-    left = (weights[order][:, :, None] * v[order][:, None, :]).reshape(order.size, 4 * M)
-    sorted_out = np.empty_like(left[:, :M])
-    starts = np.flatnonzero(np.r_[True, np.diff(first) != 0])
-    for begin, end in zip(starts, np.r_[starts[1:], order.size]):
-        row = first[begin]
-        np.matmul(left[begin:end], inverses[row:row + 4].reshape(4 * M, M), out=sorted_out[begin:end])
+    # four inverses stacked, one product for the nodes of each stencil (in the stencils' order).
+    # The weighted rows are formed a group at a time, in a buffer that stays in cache (all at
+    # once they were 4x the forces' size, and 40 % of the time for 10 coaches), the real
+    # weights applied to the real and imaginary parts (a real product, not a complex one)
     out = np.empty_like(e)
-    out[order] = sorted_out
+    starts = np.flatnonzero(np.r_[True, np.diff(first) != 0])
+    ends = np.r_[starts[1:], first.size]
+    rows = np.empty(((ends - starts).max(), 4, M), dtype=complex)
+    for begin, end in zip(starts, ends):
+        row, n = first[begin], end - begin
+        np.multiply(weights[begin:end, :, None, None], v[begin:end].view(float).reshape(n, 1, M, 2),
+                    out=rows[:n].view(float).reshape(n, 4, M, 2))
+        np.matmul(rows[:n].reshape(n, 4 * M), inverses[row:row + 4].reshape(4 * M, M), out=out[begin:end])
     np.conjugate(out, out=out, where=negative[:, None])
     out *= -np.conj(e)
-    return out
+    unsorted = np.empty_like(out)
+    unsorted[order] = out
+    return unsorted
 
 
 def _inverse_grid(table_frequency: np.ndarray, breaks: np.ndarray) -> tuple:
