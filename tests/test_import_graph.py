@@ -29,7 +29,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "python" / "railvib"
 
 #: Layer of each top-level part of the package, lowest first.
 LAYERS = {
-    "_core": 0, "axle_distances": 0, "conventions": 0, "checks": 0, "cores": 0, "disk_cache": 0, "lagrange": 0, "memory": 0, "piecewise": 0,
+    "_core": 0, "axle_distances": 0, "conventions": 0, "checks": 0, "cores": 0, "disk_cache": 0, "lagrange": 0, "memory": 0, "phasors": 0, "piecewise": 0,
     "progress": 0, "third_octave_bands": 0, "version": 0,
     "ground": 1, "roughness": 1, "assessment": 1,
     "track": 2,

@@ -119,6 +119,7 @@ from ..lagrange import lagrange_weights
 from ..checks import finite_array, finite_number
 from ..cores import available_cores, one_blas_thread
 from ..memory import without_huge_page_advice
+from ..phasors import unit_phasors
 from ..conventions import REFERENCE_VELOCITY, TWO_PI
 from ..ground.layered_ground import LayeredGround
 from ..ground.under_track import MAXIMUM_SPEED
@@ -728,14 +729,7 @@ def _spectra(model, speed: float, offsets: np.ndarray, roughness: RoughnessSpect
     if span > 0:
         step = c / (PHASE_POINTS * span)
         fine = np.union1d(fine, np.arange(coarse[0], coarse[-1], step))
-    # the exact array factor exp(i 2 pi f a_l / c), as cos + i sin: numpy's complex exp of an
-    # imaginary argument takes the general path (~250 ns at the 1e3-1e4 rad of a long train,
-    # 0.6 s of a 30-coach prediction), its real cos and sin are vectorised (0.27 s); the two
-    # agree to the rounding of the argument itself (1e-12 at 8e3 rad)
-    argument = TWO_PI * fine[:, None] * positions[None, :] / c
-    phases = np.empty(argument.shape, dtype=complex)
-    np.cos(argument, out=phases.real)
-    np.sin(argument, out=phases.imag)
+    phases = unit_phasors(TWO_PI * fine[:, None] * positions[None, :] / c)   # the exact array factor
     phase_qs = np.abs(phases @ loads) ** 2
     # the quadratic form phi^T R conj(phi) = Re sum_d r_d exp(i 2 pi f d / c), r_d the sum of
     # R_lm over the pairs at axle distance d = a_l - a_m: one term per distinct distance (13

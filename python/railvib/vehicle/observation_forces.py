@@ -45,6 +45,7 @@ from numpy.typing import ArrayLike
 
 from .. import _core
 from ..lagrange import lagrange_weights
+from ..phasors import unit_phasors
 
 #: Up to this many axles the engine applies the interpolated inverses node by node (4 M^2
 #: products each); beyond, one matrix product per stencil (BLAS) costs less than the engine's
@@ -103,7 +104,7 @@ class ObservationForces:
             raise ValueError("wavenumber must be finite, one per excitation frequency")
         forces = []
         engine = self._positions.size <= ENGINE_AXLES
-        e = None if engine else np.exp(-1j * beta[:, None] * self._positions[None, :])     # e*, (n, M)
+        e = None if engine else unit_phasors(-beta[:, None] * self._positions[None, :])    # e*, (n, M)
         for log_grid, pieces, inverses in self._inverse_tables:
             first, weights = _stencils(log_grid, pieces, self._breaks, np.abs(omega) / (2.0 * np.pi))
             if engine:
