@@ -1,6 +1,7 @@
 """Benchmark: the moving-load rail receptances at the wheel-rail contacts of a Mk 3 coach.
 
 Usage: python bench/bench_moving_load.py [--pole-only]
+       python bench/bench_moving_load.py --many-distances [--before OTHER_PYTHON] [--rounds 2]
 
 Two workloads on the lighter ballasted track (Sheng et al. 2004, Table 3) on a Winkler bed:
 
@@ -23,12 +24,26 @@ whatever else this machine is running; absolute figures are printed beside the r
    crossings: |w_R| at 18.6 m ahead of and behind the load, grid, convergence and time at the
    coupling's tolerance (1e-4), and the error against the adaptive Gauss-Legendre reference of
    tests/reference_quadrature.py (1e-10 of |w_R(0)|), with the wheel-rail forces from both.
+
+4. (--many-distances) Many outputs: a train of 10 and of 30 Mk 3 coaches on the heavier track
+   over the Table 2 ground at 60 m/s, whose rail receptance table is w_R at every signed
+   axle distance (171 and 531 of them) at 112 load frequencies 0.5-400 Hz (geometric), the
+   coupling's tolerance 1e-4: that table, and the whole prediction (receivers at 5, 10 and
+   20 m, bands 1-100 Hz, its timing dict). Each case runs in a fresh process pinned to one
+   core, after an untimed run that builds the k_G table blocks; with --before the other
+   installation's interpreter runs the same cases alternately, and the printout gives the
+   ratio of the best times and the largest differences (table: relative to max |w_R|;
+   levels: dB).
 """
 
 from __future__ import annotations
 
+import json
 import math
+import os
+import subprocess
 import sys
+import tempfile
 import time
 import warnings
 from pathlib import Path
@@ -288,7 +303,84 @@ def near_real_pole():
             row(f, c, [guess])
 
 
+# ----------------------------------------------------------------------------- many distances
+MANY_CASE = r'''
+import json, os, sys, time, warnings
+os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
+what, coaches, path = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+import numpy as np
+import railvib as rv
+warnings.simplefilter("ignore")
+m = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")] * coaches),
+                  rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004")))
+out = {"distances": int(m._distances.size)}
+if what == "table":
+    f = np.geomspace(0.5, 400.0, 112)
+    m.rail_receptance_table(f, 60.0)  # builds the k_G table blocks
+    start = time.perf_counter()
+    values = m.rail_receptance_table(f, 60.0)
+    out["seconds"] = time.perf_counter() - start
+    np.save(path, values)
+else:
+    def predict(**options):
+        return m.predict(speed=60.0, distances=[5.0, 10.0, 20.0], roughness=rv.roughness.preset("combined_default"),
+                         bands=rv.ThirdOctaveBands(1.0, 100.0), threads=1, **options)
+    predict()
+    start = time.perf_counter()
+    p, timing = predict(return_timing=True)
+    out["seconds"] = time.perf_counter() - start
+    out["timing"] = {k: v for k, v in timing.items() if isinstance(v, float)}
+    np.save(path, np.stack([p.level_total, p.level_quasistatic, p.level_dynamic]))
+print("RESULT " + json.dumps(out))
+'''
+
+
+def many_distances(before: str | None, rounds: int) -> None:
+    """Workload 4: the rail receptance table and the prediction of long trains, side by side."""
+    pythons = {"before": before, "this": sys.executable} if before else {"this": sys.executable}
+    folder = tempfile.mkdtemp(prefix="railvib-many-")
+    env = dict(os.environ, RAILVIB_CACHE_DIR=os.path.join(folder, "cache"))
+    load = lambda: open("/proc/loadavg").read().split()[0]  # noqa: E731
+    print(f"load average (1 min) at start: {load()}")
+    best: dict = {}
+    cases = [(what, coaches) for coaches in (10, 30) for what in ("table", "predict")]
+    for _ in range(rounds):
+        for what, coaches in cases:
+            for name, python in pythons.items():
+                path = os.path.join(folder, f"{name}-{what}-{coaches}.npy")
+                done = subprocess.run([python, "-c", MANY_CASE, what, str(coaches), path], capture_output=True,
+                                      text=True, check=True, env=env)
+                result = json.loads([x for x in done.stdout.splitlines() if x.startswith("RESULT ")][-1][7:])
+                key = (name, what, coaches)
+                if key not in best or result["seconds"] < best[key]["seconds"]:
+                    best[key] = result
+    print(f"load average (1 min) at end: {load()}\n")
+    names = list(pythons)
+    for what, coaches in cases:
+        times = [best[(n, what, coaches)]["seconds"] for n in names]
+        label = f"{coaches} coaches ({best[(names[-1], what, coaches)]['distances']} distances), {what}"
+        text = f"{label:46s}" + "".join(f"{n} {t:7.3f} s   " for n, t in zip(names, times))
+        if before:
+            a, b = (np.load(os.path.join(folder, f"{n}-{what}-{coaches}.npy")) for n in names)
+            difference = (f"max |dw| / max |w| {np.abs(a - b).max() / np.abs(a).max():.1e}" if what == "table"
+                          else f"max |dL| {np.abs(a - b).max():.1e} dB")
+            text += f"ratio {times[0] / times[-1]:5.2f}x   {difference}"
+        print(text)
+        if what == "predict":
+            for n in names:
+                timing = best[(n, what, coaches)]["timing"]
+                print(f"    {n}: " + ", ".join(f"{k} {v:.3f}" for k, v in timing.items()))
+
+
+
 def main():
+    if "--many-distances" in sys.argv[1:]:
+        args = sys.argv[1:]
+        before = args[args.index("--before") + 1] if "--before" in args else None
+        rounds = int(args[args.index("--rounds") + 1]) if "--rounds" in args else 2
+        many_distances(before, rounds)
+        return
     if "--pole-only" in sys.argv[1:]:
         near_real_pole()
         return

@@ -61,6 +61,7 @@
 #include <unsupported/Eigen/FFT>
 
 #include "railvib/detail/complex_arithmetic.hpp"
+#include "railvib/detail/nonuniform_fft.hpp"
 #include "railvib/ground/winkler_foundation.hpp"
 #include "railvib/interrupt.hpp"
 #include "railvib/track/track_ground_coupling.hpp"
@@ -195,12 +196,11 @@ inline void double_range(const Integrand& F, Rule& r, const Features& features) 
   locate_features(r, features);
 }
 
-/// Adds sum_{j in [first, last)} F_j exp(i beta_j xi_i) to sums[i] for n points. In blocks of
-/// 256 samples, each block by Horner's rule in z = exp(i h xi) (one complex product per term;
-/// backward stable since |z| = 1) times the exact exp(i beta_s xi) of its first sample, so the
-/// rounding stays ~256 eps. Real arithmetic by hand: std::complex products may go through
-/// the NaN-recovering __muldc3.
-inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
+/// The direct sums of `add_sums`. In blocks of 256 samples, each block by Horner's rule in z = exp(i h xi)
+/// (one complex product per term; backward stable since |z| = 1) times the exact
+/// exp(i beta_s xi) of its first sample, so the rounding stays ~256 eps. Real arithmetic by
+/// hand: std::complex products may go through the NaN-recovering __muldc3.
+inline void direct_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
   constexpr std::size_t block = 256;
   std::vector<Real> acc_re(n), acc_im(n), z_re(n), z_im(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -208,6 +208,7 @@ inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const R
     z_im[i] = std::sin(r.step * xi[i]);
   }
   for (std::size_t s = first; s < last; s += block) {
+    if (((s - first) / block) % 64 == 63) check_interrupt();  // 16384 samples times n points
     const std::size_t e = std::min(last, s + block);
     const Complex top = r.samples[e - 1];
     for (std::size_t i = 0; i < n; ++i) {
@@ -225,6 +226,31 @@ inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const R
     const Real b0 = r.beta(s);
     for (std::size_t i = 0; i < n; ++i) sums[i] += std::polar(1.0, b0 * xi[i]) * Complex(acc_re[i], acc_im[i]);
   }
+}
+
+/// The same sums by the type-2 non-uniform FFT (detail/nonuniform_fft.hpp). With
+/// beta_j = (o + h/2) + k h, k = j - N/2, the sum is exp(i (o + h/2) xi) P(h xi) for the
+/// trigonometric polynomial P(t) = sum_k F_{k+N/2} exp(i k t): one FFT of 2 (last - first)
+/// points and 32 lattice values per output, within ~4e-15 of sum |F_j| of the direct sums
+/// (the error bound derived there) plus rounding of the direct sums' own order: each phase
+/// beta_j xi carries a rounding of ~eps |beta_j xi| either way.
+inline void nonuniform_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n,
+                            Complex* sums) {
+  std::vector<Real> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = r.step * xi[i];
+  std::vector<Complex> p(n);
+  const std::ptrdiff_t first_mode = static_cast<std::ptrdiff_t>(first) - static_cast<std::ptrdiff_t>(r.size / 2);
+  check_interrupt();
+  railvib::detail::NonuniformFft::evaluate(r.samples.data() + first, last - first, first_mode, t.data(), n, p.data());
+  const Real base = r.offset + 0.5 * r.step;
+  for (std::size_t i = 0; i < n; ++i) sums[i] += std::polar(1.0, base * xi[i]) * p[i];
+}
+
+/// Adds sum_{j in [first, last)} F_j exp(i beta_j xi_i) to sums[i] for n points, directly
+/// (few points) or through one FFT (many), whichever costs less.
+inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
+  if (railvib::detail::NonuniformFft::pays(last - first, n)) nonuniform_sums(r, first, last, xi, n, sums);
+  else direct_sums(r, first, last, xi, n, sums);
 }
 
 /// The Euler-Maclaurin correction of the midpoint rule at the jump beta_c (a cell boundary):
