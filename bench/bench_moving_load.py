@@ -350,7 +350,9 @@ def many_distances(before: str | None, rounds: int) -> None:
             for name, python in pythons.items():
                 path = os.path.join(folder, f"{name}-{what}-{coaches}.npy")
                 done = subprocess.run([python, "-c", MANY_CASE, what, str(coaches), path], capture_output=True,
-                                      text=True, check=True, env=env)
+                                      text=True, env=env)
+                if done.returncode != 0:
+                    raise RuntimeError(f"{name} ({python}), {what}, {coaches} coaches:\n{done.stderr[-3000:]}")
                 result = json.loads([x for x in done.stdout.splitlines() if x.startswith("RESULT ")][-1][7:])
                 key = (name, what, coaches)
                 if key not in best or result["seconds"] < best[key]["seconds"]:

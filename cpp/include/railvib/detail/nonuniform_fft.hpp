@@ -33,14 +33,16 @@
 /// The rounding. The deconvolution weights grow to exp(K^2 tau) <= exp(u/16) = 66 at the
 /// highest modes, so a flat spectrum could lose up to ~66 eps of sum |c_k| (the price of
 /// the Gaussian at this oversampling); coefficients that decay away from the centre, as the
-/// moving-load integrand does (|beta|^-4 on a rail), see ~eps. The phase: an error eps |t|
-/// in t (it is a product, rounded) moves mode k by eps |k t|, as the direct sum's own rounded
-/// products do; k_c t likewise.
+/// moving-load integrand does (|beta|^-4 on a rail), see ~eps. The phase: the lattice
+/// position t/Delta is formed to ~eps absolute (below), so the transform adds no rounding of
+/// the phases k t beyond ~eps; the direct sums round each k t (eps |k t|). Only the factor
+/// exp(i k_c t) of an off-centre range rounds k_c t, as they do.
 ///
 /// Cost. One FFT of M = 2n points (O(M log M)), n exponentials for the weights, 2S = 32
 /// exponentials and products per output: against n m products directly, it pays once m is
 /// more than a few dozen (the caller decides: `pays`).
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -87,25 +89,38 @@ struct NonuniformFft {
     const std::size_t M = lattice_size(n), mask = M - 1;
     const std::ptrdiff_t K = static_cast<std::ptrdiff_t>(n / 2);
     const std::ptrdiff_t centre = first_mode + K;  // k_c
-    // The weights (1/M) / phihat_k = sqrt(pi/u) exp(u k^2 / M^2), the 1/M of the rectangle
-    // rule folded in; mode k at index k mod M.
-    const Real tau = spread / (static_cast<Real>(M) * static_cast<Real>(M));
-    const Real scale = std::sqrt(pi / spread);
-    std::vector<Complex> lattice(M, Complex(0.0)), g(M);
+    Workspace local;
+    Workspace& work = M <= Workspace::largest_kept ? Workspace::kept() : local;
+    work.prepare(n, M);
+    // Mode k at index k mod M, weighted; the rest of the lattice stays zero.
     for (std::size_t q = 0; q < n; ++q) {
-      const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(q) - K;
-      const Real kk = static_cast<Real>(k);
-      lattice[static_cast<std::size_t>(k) & mask] = c[q] * (scale * std::exp(tau * kk * kk));
+      const std::size_t index = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(q) - K) & mask;
+      work.lattice[index] = c[q] * work.weights[q];
     }
-    transform(lattice.data(), g.data(), M);
+    work.fft.inv(work.g.data(), work.lattice.data(), static_cast<Eigen::Index>(M));
+    const std::vector<Complex>& g = work.g;
     // phi(t - s_{m0+l}) = exp(-a (d - l)^2), d = t/Delta - m0 in [0, 1), a = pi^2/u; the
     // periodic images of the Gaussian are >= pi - S Delta away: exp(-(pi/2)^2/tau), nothing.
-    const Real a = pi * pi / spread, per_step = static_cast<Real>(M) / (2.0 * pi);
+    const Real a = pi * pi / spread;
     constexpr std::ptrdiff_t S = static_cast<std::ptrdiff_t>(half_width);
+    // The lattice position x = t M/(2pi) to ~eps absolute, not eps |x|: 1/(2pi) as the pair
+    // r_hi + r_lo (to ~5e-34), M r exact (M a power of two), t (M r_hi) split exactly into
+    // its rounded value and remainder by a fused multiply-add. A position error dx moves mode
+    // k by k dx 2pi/M <= (pi/2) dx rad: so the transform adds no phase rounding of its own.
+    constexpr Real inv_two_pi_hi = 0x1.45f306dc9c883p-3, inv_two_pi_lo = -0x1.6b01ec5417056p-57;
+    const Real per_step_hi = static_cast<Real>(M) * inv_two_pi_hi, per_step_lo = static_cast<Real>(M) * inv_two_pi_lo;
     for (std::size_t p = 0; p < m; ++p) {
-      const Real x = t[p] * per_step;
-      const Real floor_x = std::floor(x);
-      const Real d = x - floor_x;  // exact
+      const Real x = t[p] * per_step_hi;
+      const Real remainder = std::fma(t[p], per_step_hi, -x) + t[p] * per_step_lo;
+      Real floor_x = std::floor(x);
+      Real d = (x - floor_x) + remainder;  // x - floor(x) is exact
+      if (d < 0.0) {
+        d += 1.0;
+        floor_x -= 1.0;
+      } else if (d >= 1.0) {
+        d -= 1.0;
+        floor_x += 1.0;
+      }
       const std::ptrdiff_t m0 = static_cast<std::ptrdiff_t>(floor_x);
       Real re = 0.0, im = 0.0;
       for (std::ptrdiff_t l = -S + 1; l <= S; ++l) {
@@ -120,22 +135,47 @@ struct NonuniformFft {
   }
 
  private:
-  /// g_m = sum_k in_k exp(+2 pi i k m / M), unscaled (Eigen's inverse; kissfft). Eigen keeps
-  /// the twiddle factors of each size it has seen (its plan: M complex numbers, whose sines
-  /// and cosines cost a third of a transform), so one per thread is kept for sizes up to
-  /// 2^20 (16 MB); a larger transform plans afresh and frees its plan.
-  static void transform(const Complex* in, Complex* out, std::size_t M) {
-    constexpr std::size_t largest_kept = std::size_t(1) << 20;
-    thread_local Eigen::FFT<Real> kept;
-    if (M <= largest_kept) {
-      kept.SetFlag(Eigen::FFT<Real>::Unscaled);
-      kept.inv(out, in, static_cast<Eigen::Index>(M));
-      return;
+  /// The transform's arrays, the deconvolution weights of the last (n, M) and Eigen's FFT
+  /// (kissfft: g_m = sum_k in_k exp(+2 pi i k m / M) unscaled by `inv`), which keeps the
+  /// twiddle factors of each size it has seen: their sines and cosines cost a third of a
+  /// transform, the weights' exponentials and the fresh pages of the arrays another tenth
+  /// each. So one workspace per thread is kept for M up to 2^18 (grids of up to 131072
+  /// samples; at most ~17 MB with the plans); a larger transform uses its own and frees it.
+  struct Workspace {
+    static constexpr std::size_t largest_kept = std::size_t(1) << 18;
+    std::vector<Complex> lattice, g;
+    std::vector<Real> weights;  // (1/M) / phihat_k for k = q - floor(n/2)
+    std::size_t modes = 0, size = 0;
+    Eigen::FFT<Real> fft;
+
+    static Workspace& kept() {
+      thread_local Workspace w;
+      return w;
     }
-    Eigen::FFT<Real> once;
-    once.SetFlag(Eigen::FFT<Real>::Unscaled);
-    once.inv(out, in, static_cast<Eigen::Index>(M));
-  }
+
+    /// The weights (1/M) / phihat_k = sqrt(pi/u) exp(u k^2 / M^2): the 1/M of the rectangle
+    /// rule folded in. The lattice zeroed (its modes are all overwritten after).
+    void prepare(std::size_t n, std::size_t M) {
+      fft.SetFlag(Eigen::FFT<Real>::Unscaled);
+      if (size != M) {
+        lattice.assign(M, Complex(0.0));
+        g.resize(M);
+      } else if (modes > n) {
+        std::fill(lattice.begin(), lattice.end(), Complex(0.0));
+      }
+      if (modes != n || size != M) {
+        const Real tau = spread / (static_cast<Real>(M) * static_cast<Real>(M)), scale = std::sqrt(pi / spread);
+        const std::ptrdiff_t K = static_cast<std::ptrdiff_t>(n / 2);
+        weights.resize(n);
+        for (std::size_t q = 0; q < n; ++q) {
+          const Real k = static_cast<Real>(static_cast<std::ptrdiff_t>(q) - K);
+          weights[q] = scale * std::exp(tau * k * k);
+        }
+      }
+      modes = n;
+      size = M;
+    }
+  };
 };
 
 }  // namespace railvib::detail

@@ -1,0 +1,64 @@
+"""Moving-load receptances at many outputs (the signed axle distances of a long train): the
+sums through the non-uniform FFT against the direct sums on the same wavenumber rule."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import railvib as rv
+from railvib.axle_distances import distinct_axle_distances
+
+SPEED = 60.0  # m/s
+
+
+def heavier_on_winkler():
+    """The heavier track (Table 3) on a damped Winkler bed: the same rule as over the layered
+    ground, without the k_G table to build."""
+    return rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.WinklerFoundation(1e8, 2e5))
+
+
+def train_distances(coaches):
+    model = rv.TrainModel(rv.Train([rv.presets.vehicle("mk3")] * coaches), heavier_on_winkler())
+    return distinct_axle_distances(model.axle_positions)[0]
+
+
+def direct(tg, frequency, x, grid):
+    """The same rule summed directly: in chunks of 16 outputs (the rule sums fewer than 24
+    outputs directly, at any grid; with the grid given the chunks share it)."""
+    return np.concatenate([tg.rail_receptance(frequency, SPEED, x[k:k + 16], grid=grid)
+                           for k in range(0, x.size, 16)])
+
+
+@pytest.mark.parametrize("frequency", [0.5, 12.0, 63.0, 400.0])
+def test_thirty_coach_distances_by_fft_equal_the_direct_sums(frequency):
+    # The 531 signed distances of a 30-coach Mk 3 train (out to 686 m): the adaptive call sums
+    # them through the FFT; on its final grid, the direct sums must agree to 1e-12 of max |w|:
+    # the transform's error bound is ~4e-15 of (h/2pi) sum |F| and the direct sums' own
+    # worst-case rounding ~256 eps = 6e-14 of it (detail/nonuniform_fft.hpp, moving_load_fft.hpp),
+    # and (h/2pi) sum |F| is a few max |w| for the rail (a peaked, decaying integrand).
+    tg = heavier_on_winkler()
+    x = train_distances(30)
+    assert x.size == 531 and np.abs(x).max() > 680.0
+    auto = tg.rail_receptance(frequency, SPEED, x, full_output=True)
+    assert auto.converged
+    grid = rv.WavenumberGrid(float(auto.wavenumber_step), int(auto.grid_size))
+    fixed = tg.rail_receptance(frequency, SPEED, x, grid=grid)
+    # The adaptive call's values are the rule of its final grid (the same samples, poles and sums).
+    assert np.array_equal(fixed, auto.values)
+    reference = direct(tg, frequency, x, grid)
+    assert np.abs(fixed - reference).max() <= 1e-12 * np.abs(reference).max()
+
+
+def test_random_points_by_fft_equal_the_direct_sums():
+    # 400 points at random in |x| < 700 m, on the grid the adaptation chooses for them at 30 Hz
+    # and on one with twice the range (the tail, where |F| is ~1e-5 of its peak, summed too).
+    tg = heavier_on_winkler()
+    x = np.random.default_rng(5).uniform(-700.0, 700.0, 400)
+    auto = tg.rail_receptance(30.0, SPEED, x, full_output=True)
+    assert auto.converged
+    for size in (int(auto.grid_size), 2 * int(auto.grid_size)):
+        grid = rv.WavenumberGrid(float(auto.wavenumber_step), size)
+        fixed = tg.rail_receptance(30.0, SPEED, x, grid=grid)
+        reference = direct(tg, 30.0, x, grid)
+        assert np.abs(fixed - reference).max() <= 1e-12 * np.abs(reference).max()  # as above
