@@ -202,10 +202,11 @@ inline void double_range(const Integrand& F, Rule& r, const Features& features) 
   locate_features(r, features);
 }
 
-/// The direct sums of `add_sums`. In blocks of 256 samples, each block by Horner's rule in z = exp(i h xi)
-/// (one complex product per term; backward stable since |z| = 1) times the exact
-/// exp(i beta_s xi) of its first sample, so the rounding stays ~256 eps. Real arithmetic by
-/// hand: std::complex products may go through the NaN-recovering __muldc3.
+/// The direct sums of `add_sums`. In blocks of 256 samples, each block by Horner's rule in
+/// z = exp(i h xi) (one complex product per term; backward stable since |z| = 1) times the
+/// exact exp(i beta_s xi) of its first sample, so the rounding stays ~256 eps. Real arithmetic
+/// by hand: std::complex products may go through the NaN-recovering __muldc3. An interrupt
+/// check every 64 blocks (16384 samples at every point: ~10 ms at 1000 points).
 inline void direct_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
   constexpr std::size_t block = 256;
   std::vector<Real> acc_re(n), acc_im(n), z_re(n), z_im(n);
@@ -214,7 +215,7 @@ inline void direct_sums(const Rule& r, std::size_t first, std::size_t last, cons
     z_im[i] = std::sin(r.step * xi[i]);
   }
   for (std::size_t s = first; s < last; s += block) {
-    if (((s - first) / block) % 64 == 63) check_interrupt();  // 16384 samples times n points
+    if (((s - first) / block) % 64 == 63) check_interrupt();
     const std::size_t e = std::min(last, s + block);
     const Complex top = r.samples[e - 1];
     for (std::size_t i = 0; i < n; ++i) {
@@ -237,9 +238,9 @@ inline void direct_sums(const Rule& r, std::size_t first, std::size_t last, cons
 /// The same sums by the type-2 non-uniform FFT (detail/nonuniform_fft.hpp). With
 /// beta_j = (o + h/2) + k h, k = j - N/2, the sum is exp(i (o + h/2) xi) P(h xi) for the
 /// trigonometric polynomial P(t) = sum_k F_{k+N/2} exp(i k t): one FFT of 2 (last - first)
-/// points and 32 lattice values per output, within ~4e-15 of sum |F_j| of the direct sums
-/// (the error bound derived there) plus rounding of the direct sums' own order: each phase
-/// beta_j xi carries a rounding of ~eps |beta_j xi| either way.
+/// points and 32 lattice values per output. Its error is at most 4.1e-15 of sum |F_j| (the
+/// bound derived there; ~1e-16 measured), less than the direct sums' own rounding; both take
+/// t = h xi rounded, so both phases k t carry its ~eps |beta_j xi|.
 inline void nonuniform_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n,
                             Complex* sums) {
   std::vector<Real> t(n);
@@ -898,8 +899,10 @@ class MovingLoad {
     // and points spread over the sorted |xi| (the largest included, where the aliases of the
     // coarse rule and so the estimate grow). While adapting, both rules are summed there
     // only; before the loop stops the fine rule is summed at every output (the values), the
-    // coarse rule again at the probes: for a 10-coach train (322 distances) that halves the
-    // sums, which then dominate the line.
+    // coarse rule again at the probes: for a 10-coach train (171 distances) that halves the
+    // direct sums. The probes are always summed directly (`add_sums` keeps the transform for
+    // hundreds of outputs), so the step error, and the grid it chooses, is the same whichever
+    // way the values at every output are summed.
     constexpr std::size_t probes = 24;
     std::vector<Real> subset;
     if (n + 1 > probes) {
