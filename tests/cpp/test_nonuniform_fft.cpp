@@ -99,6 +99,9 @@ TEST(nonuniform_fft_pays_only_for_many_outputs) {
   CHECK(detail::NonuniformFft::pays(65536, 531));
   CHECK(detail::NonuniformFft::pays(8192, 171));
   CHECK(!detail::NonuniformFft::pays(0, 1000));
+  // Beyond 2^20 samples the direct sums, interruptible, stay at any number of outputs.
+  CHECK(detail::NonuniformFft::pays(std::size_t(1) << 20, 1000));
+  CHECK(!detail::NonuniformFft::pays((std::size_t(1) << 20) + 1, 100000));
 }
 
 TEST(moving_load_sums_by_fft_equal_the_direct_sums) {

@@ -69,13 +69,21 @@ struct NonuniformFft {
     return m;
   }
 
+  /// The largest lattice used: a transform is one call that cannot be interrupted, ~0.1 s at
+  /// 2^21 points (and slower per point beyond, out of cache), so larger problems (grids of
+  /// more than 2^20 samples: unconverged ones near max_size) keep the direct sums, which
+  /// check for interrupts every 16384 samples.
+  static constexpr std::size_t largest_lattice = std::size_t(1) << 21;
+
   /// Whether one transform is cheaper than the n m direct products (Horner: ~0.7 ns each in
   /// the vectorised loop of the moving-load rule). The transform costs ~2.4 ns M log2 M
   /// (Eigen's kissfft, its plan kept), ~10 ns per coefficient for the weights and ~0.2 us per
   /// output (2S exponentials and products); measured on one core. Below the crossover
   /// (~60 outputs at n = 8192, ~130 at 65536) the direct sums stay.
   static bool pays(std::size_t n, std::size_t m) {
-    const Real M = static_cast<Real>(lattice_size(n)), nn = static_cast<Real>(n), mm = static_cast<Real>(m);
+    const std::size_t lattice = lattice_size(n);
+    if (lattice > largest_lattice) return false;
+    const Real M = static_cast<Real>(lattice), nn = static_cast<Real>(n), mm = static_cast<Real>(m);
     return 0.7 * nn * mm > 2.4 * M * std::log2(M) + 10.0 * nn + 200.0 * mm;
   }
 
