@@ -32,8 +32,8 @@ whatever else this machine is running; absolute figures are printed beside the r
    20 m, bands 1-100 Hz, its timing dict). Each case runs in a fresh process pinned to one
    core, after an untimed run that builds the k_G table blocks; with --before the other
    installation's interpreter runs the same cases alternately, and the printout gives the
-   ratio of the best times and the largest differences (table: relative to max |w_R|;
-   levels: dB).
+   ratio of the best times and the largest differences (table: relative to max |w_R|, and
+   whether every frequency's wavenumber grid is the same; levels: dB).
 """
 
 from __future__ import annotations
@@ -322,6 +322,8 @@ if what == "table":
     values = m.rail_receptance_table(f, 60.0)
     out["seconds"] = time.perf_counter() - start
     np.save(path, values)
+    grids = m.track_ground.rail_receptance(f, 60.0, m._distances, tolerance=m.tolerance, full_output=True)
+    np.save(path.replace(".npy", "-grids.npy"), np.stack([grids.wavenumber_step, grids.grid_size.astype(float)]))
 else:
     def predict(**options):
         return m.predict(speed=60.0, distances=[5.0, 10.0, 20.0], roughness=rv.roughness.preset("combined_default"),
@@ -367,6 +369,9 @@ def many_distances(before: str | None, rounds: int) -> None:
             a, b = (np.load(os.path.join(folder, f"{n}-{what}-{coaches}.npy")) for n in names)
             difference = (f"max |dw| / max |w| {np.abs(a - b).max() / np.abs(a).max():.1e}" if what == "table"
                           else f"max |dL| {np.abs(a - b).max():.1e} dB")
+            if what == "table":
+                ga, gb = (np.load(os.path.join(folder, f"{n}-{what}-{coaches}-grids.npy")) for n in names)
+                difference += f", grids {'identical' if np.array_equal(ga, gb) else 'DIFFERENT'}"
             text += f"ratio {times[0] / times[-1]:5.2f}x   {difference}"
         print(text)
         if what == "predict":
