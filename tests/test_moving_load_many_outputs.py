@@ -3,6 +3,8 @@ sums through the non-uniform FFT against the direct sums on the same wavenumber 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -23,6 +25,16 @@ def train_distances(coaches):
     return distinct_axle_distances(model.axle_positions)[0]
 
 
+def weighted_l1(tg, frequency, grid):
+    """(h/2pi) sum_j |F_j| of the rail integrand F = 1/K_R(beta_j, Omega - beta_j c) on the
+    grid's wavenumbers beta_j = o + (j - N/2 + 1/2) h, o = fmod(Omega/c, h): what the errors
+    of both ways of summing are relative to."""
+    h, n, omega = grid.step, grid.size, 2 * math.pi * frequency
+    beta = math.fmod(omega / SPEED, h) + (np.arange(n) - n / 2 + 0.5) * h
+    rail_stiffness, _ = tg._engine.condense(beta=beta, omega=omega - beta * SPEED)
+    return h / (2 * math.pi) * np.abs(1.0 / rail_stiffness).sum()
+
+
 def direct(tg, frequency, x, grid):
     """The same rule summed directly: in chunks of 16 outputs (the rule sums fewer than 24
     outputs directly, at any grid; with the grid given the chunks share it)."""
@@ -34,9 +46,10 @@ def direct(tg, frequency, x, grid):
 def test_thirty_coach_distances_by_fft_equal_the_direct_sums(frequency):
     # The 531 signed distances of a 30-coach Mk 3 train (out to 686 m): the adaptive call sums
     # them through the FFT; on its final grid, the direct sums must agree to 1e-12 of max |w|:
-    # the transform's error bound is ~4e-15 of (h/2pi) sum |F| and the direct sums' own
-    # worst-case rounding ~256 eps = 6e-14 of it (detail/nonuniform_fft.hpp, moving_load_fft.hpp),
-    # and (h/2pi) sum |F| is a few max |w| for the rail (a peaked, decaying integrand).
+    # the transform's error bound is 4.1e-15 of (h/2pi) sum |F| and the direct sums' own
+    # worst-case rounding ~256 eps = 5.7e-14 of it (detail/nonuniform_fft.hpp,
+    # moving_load_fft.hpp), together < 1e-12 max |w| while (h/2pi) sum |F| < 16 max |w| (checked:
+    # 1.0-2.1 here, a peaked, decaying integrand). Measured: ~4e-15 of max |w|.
     tg = heavier_on_winkler()
     x = train_distances(30)
     assert x.size == 531 and np.abs(x).max() > 680.0
@@ -47,6 +60,7 @@ def test_thirty_coach_distances_by_fft_equal_the_direct_sums(frequency):
     # The adaptive call's values are the rule of its final grid (the same samples, poles and sums).
     assert np.array_equal(fixed, auto.values)
     reference = direct(tg, frequency, x, grid)
+    assert weighted_l1(tg, frequency, grid) < 16.0 * np.abs(reference).max()
     assert np.abs(fixed - reference).max() <= 1e-12 * np.abs(reference).max()
 
 
@@ -61,4 +75,5 @@ def test_random_points_by_fft_equal_the_direct_sums():
         grid = rv.WavenumberGrid(float(auto.wavenumber_step), size)
         fixed = tg.rail_receptance(30.0, SPEED, x, grid=grid)
         reference = direct(tg, 30.0, x, grid)
+        assert weighted_l1(tg, 30.0, grid) < 16.0 * np.abs(reference).max()
         assert np.abs(fixed - reference).max() <= 1e-12 * np.abs(reference).max()  # as above
