@@ -88,20 +88,19 @@ TEST(nonuniform_fft_is_the_trigonometric_sum) {
 }
 
 TEST(nonuniform_fft_pays_only_for_many_outputs) {
-  // The direct sums stay for the handful of points (contacts, receivers) and for the rule's 24
-  // probes of its step error at every grid size the adaptation may reach: the step error, and
-  // with it the choice of the grid, is the direct sums' bit for bit; the transform only enters
-  // the values at all outputs (and max |w|, to rounding). It takes over for the hundreds of
-  // distances of a long train.
-  for (std::size_t n = 16; n <= (std::size_t(1) << 22); n <<= 1) CHECK(!detail::NonuniformFft::pays(n, 24));
-  CHECK(!detail::NonuniformFft::pays(65536, 24));
-  CHECK(!detail::NonuniformFft::pays(4096, 60));
+  // The direct sums stay for a handful of points (up to 30: contacts, receivers) and so for
+  // the rule's 24 probes of its step error, at every grid size the adaptation may reach, with
+  // or without AVX: the step error, and with it the choice of the grid, is the direct sums'
+  // bit for bit; the transform only enters the values at all outputs (and max |w|, to
+  // rounding). It takes over for the hundreds of distances of a long train.
+  for (std::size_t n = 16; n <= (std::size_t(1) << 22); n <<= 1) CHECK(!detail::NonuniformFft::pays(n, 30));
   CHECK(detail::NonuniformFft::pays(65536, 531));
   CHECK(detail::NonuniformFft::pays(8192, 171));
   CHECK(!detail::NonuniformFft::pays(0, 1000));
-  // Beyond 2^20 samples the direct sums, interruptible, stay at any number of outputs.
-  CHECK(detail::NonuniformFft::pays(std::size_t(1) << 20, 1000));
-  CHECK(!detail::NonuniformFft::pays((std::size_t(1) << 20) + 1, 100000));
+  // Beyond 2^17 samples (a lattice of more than 2^18 points) the direct sums stay at any
+  // number of outputs: as fast there, and interruptible.
+  CHECK(detail::NonuniformFft::pays(std::size_t(1) << 17, 1000));
+  CHECK(!detail::NonuniformFft::pays((std::size_t(1) << 17) + 1, 100000));
 }
 
 TEST(moving_load_sums_by_fft_equal_the_direct_sums) {

@@ -2,7 +2,8 @@
 /// @file nonuniform_fft.hpp
 /// @brief A trigonometric sum at many arbitrary points through one FFT: the type-2
 /// non-uniform FFT with a Gaussian kernel (Dutt & Rokhlin 1993; Greengard & Lee 2004), to
-/// ~4e-15 of sum |c_k| plus rounding. Used by the moving-load rule for its sums at the many
+/// 4.1e-15 of sum |c_k| plus rounding (bound; ~1e-16 measured against long-double sums,
+/// tests/cpp/test_nonuniform_fft.cpp). Used by the moving-load rule for its sums at the many
 /// axle distances of a long train (moving_load/moving_load_fft.hpp, `add_sums`).
 ///
 /// The problem. P(t_p) = sum_{q=0}^{n-1} c_q exp(i (k0 + q) t_p) at m real points t_p: n m
@@ -38,14 +39,13 @@
 /// the phases k t beyond ~eps; the direct sums round each k t (eps |k t|). Only the factor
 /// exp(i k_c t) of an off-centre range rounds k_c t, as they do.
 ///
-/// Cost. One FFT of M = 2n points (O(M log M)), n exponentials for the weights, 2S = 32
-/// exponentials and products per output: against n m products directly, it pays once m is
-/// more than a few dozen (the caller decides: `pays`).
+/// Cost. One FFT of M = 2n points (O(M log M)), n exponentials for the weights (kept between
+/// calls of the same size), 2S = 32 exponentials and products per output: against n m
+/// products directly, it pays once m is more than a few dozen (the caller decides: `pays`).
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <memory>
 #include <vector>
 
 #include <unsupported/Eigen/FFT>
@@ -69,22 +69,31 @@ struct NonuniformFft {
     return m;
   }
 
-  /// The largest lattice used: a transform is one call that cannot be interrupted, ~0.1 s at
-  /// 2^21 points (and slower per point beyond, out of cache), so larger problems (grids of
-  /// more than 2^20 samples: unconverged ones near max_size) keep the direct sums, which
-  /// check for interrupts every 16384 samples.
-  static constexpr std::size_t largest_lattice = std::size_t(1) << 21;
+  /// The largest lattice used, 2^18 points (grids of up to 131072 samples): beyond it Eigen's
+  /// kissfft falls out of cache (~5 ns per M log2 M at 2^19 and up, against ~1 ns below) and
+  /// the per-thread workspace is not kept (a fresh plan and fresh pages each call), so the
+  /// direct sums are as fast or faster there (measured at 2^19: 46-66 ms against 40 ms at 532
+  /// points); they also check for interrupts every 16384 samples, where a transform is one
+  /// call that cannot be interrupted (~5 ms at this size).
+  static constexpr std::size_t largest_lattice = std::size_t(1) << 18;
 
-  /// Whether one transform is cheaper than the n m direct products (Horner: ~0.7 ns each in
-  /// the vectorised loop of the moving-load rule). The transform costs ~2.4 ns M log2 M
-  /// (Eigen's kissfft, its plan kept), ~10 ns per coefficient for the weights and ~0.2 us per
-  /// output (2S exponentials and products); measured on one core. Below the crossover
-  /// (~60 outputs at n = 8192, ~130 at 65536) the direct sums stay.
+  /// Whether one transform is cheaper than the n m direct products. The direct loop costs
+  /// ~0.29 ns per product where the build has AVX (4 lanes of doubles: `make` builds for the
+  /// machine) and ~0.7 ns with SSE2 (2 lanes: a portable build); the transform ~0.8 ns
+  /// M log2 M (kissfft, its plan kept) and ~1 us per output (2S exponentials and products,
+  /// the lattice values fetched). Measured on one core of this machine. The crossover: ~100-130
+  /// outputs at n = 8192-131072 with AVX (where the transform is ~1.1-1.7x faster from ~120 on:
+  /// the model errs towards the direct sums), ~40 without.
   static bool pays(std::size_t n, std::size_t m) {
     const std::size_t lattice = lattice_size(n);
     if (lattice > largest_lattice) return false;
+#ifdef __AVX__
+    constexpr Real direct_product = 0.29;  // [ns]
+#else
+    constexpr Real direct_product = 0.7;
+#endif
     const Real M = static_cast<Real>(lattice), nn = static_cast<Real>(n), mm = static_cast<Real>(m);
-    return 0.7 * nn * mm > 2.4 * M * std::log2(M) + 10.0 * nn + 200.0 * mm;
+    return direct_product * nn * mm > 0.8 * M * std::log2(M) + 1000.0 * mm;
   }
 
   /// @brief out[p] = sum_{q=0}^{n-1} c[q] exp(i (first_mode + q) t[p]) for p < m (t finite).
@@ -97,8 +106,8 @@ struct NonuniformFft {
     const std::size_t M = lattice_size(n), mask = M - 1;
     const std::ptrdiff_t K = static_cast<std::ptrdiff_t>(n / 2);
     const std::ptrdiff_t centre = first_mode + K;  // k_c
-    Workspace local;
-    Workspace& work = M <= Workspace::largest_kept ? Workspace::kept() : local;
+    Workspace local;  // only for a caller that asks beyond `pays`
+    Workspace& work = M <= largest_lattice ? Workspace::kept() : local;
     work.prepare(n, M);
     // Mode k at index k mod M, weighted; the rest of the lattice stays zero.
     for (std::size_t q = 0; q < n; ++q) {
@@ -147,10 +156,9 @@ struct NonuniformFft {
   /// (kissfft: g_m = sum_k in_k exp(+2 pi i k m / M) unscaled by `inv`), which keeps the
   /// twiddle factors of each size it has seen: their sines and cosines cost a third of a
   /// transform, the weights' exponentials and the fresh pages of the arrays another tenth
-  /// each. So one workspace per thread is kept for M up to 2^18 (grids of up to 131072
-  /// samples; at most ~17 MB with the plans); a larger transform uses its own and frees it.
+  /// each. So one workspace per thread is kept for M up to `largest_lattice` (at most ~17 MB
+  /// with the plans); a larger transform (never asked for by `pays`) uses its own.
   struct Workspace {
-    static constexpr std::size_t largest_kept = std::size_t(1) << 18;
     std::vector<Complex> lattice, g;
     std::vector<Real> weights;  // (1/M) / phihat_k for k = q - floor(n/2)
     std::size_t modes = 0, size = 0;

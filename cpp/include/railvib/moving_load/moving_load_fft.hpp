@@ -45,12 +45,12 @@
 /// directly, O(N) per point (Horner in exp(i h xi)), exact for the discretised integral, with
 /// no interpolation error to estimate; the 9 offsets of a 4-axle coach on N = 4096 cost ~0.1 ms.
 /// At many points (the hundreds of signed axle distances of a long train: 531 for 30 coaches,
-/// on grids of up to 65536 samples) the same sums come from a type-2 non-uniform FFT
-/// (detail/nonuniform_fft.hpp: one FFT of 2N points, 32 lattice values per point), within
-/// ~4e-15 of (h/2pi) sum |F_j| of the direct sums, below their own worst-case rounding; it is
-/// used where it costs less (`add_sums`), which never includes the 24 probes of the step
-/// error, so the grid chosen is the direct sums' (only max |w| sees the transform, to
-/// rounding). A whole line (the maximum along the rail, paper Figs 10-11) is one FFT of N
+/// on grids of up to 65536 samples over the Table 2 ground) the same sums come from a type-2
+/// non-uniform FFT (detail/nonuniform_fft.hpp: one FFT of 2N points, 32 lattice values per
+/// point; grids of up to 131072 samples), within 4.1e-15 of (h/2pi) sum |F_j| of the exact
+/// sums, below the direct sums' own rounding; it is used where it costs less (`add_sums`),
+/// which never includes the 24 probes of the step error, so the grid chosen is the direct
+/// sums' (only max |w| sees the transform, to rounding). A whole line (the maximum along the rail, paper Figs 10-11) is one FFT of N
 /// points on its own grid xi_m = (m - N/2) 2pi/(N h), no interpolation either.
 
 #include <algorithm>
