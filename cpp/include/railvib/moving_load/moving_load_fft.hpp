@@ -59,9 +59,15 @@
 ///
 /// Points or lines. At a handful of points (contact offsets, receivers) the sum is done
 /// directly, O(N) per point (Horner in exp(i h xi)), exact for the discretised integral, with
-/// no interpolation error to estimate; the 9 offsets of a 4-axle coach on N = 4096 cost ~0.1 ms. A whole
-/// line (the maximum along the rail, paper Figs 10-11) is one FFT of N points on its own grid
-/// xi_m = (m - N/2) 2pi/(N h), no interpolation either.
+/// no interpolation error to estimate; the 9 offsets of a 4-axle coach on N = 4096 cost ~0.1 ms.
+/// At many points (the hundreds of signed axle distances of a long train: 531 for 30 coaches,
+/// on grids of up to 65536 samples over the Table 2 ground) the same sums come from a type-2
+/// non-uniform FFT (detail/nonuniform_fft.hpp: one FFT of 2N points, 32 lattice values per
+/// point; grids of up to 131072 samples), within 4.1e-15 of (h/2pi) sum |F_j| of the exact
+/// sums, below the direct sums' own rounding; it is used where it costs less (`add_sums`),
+/// which never includes the 24 probes of the step error, so the grid chosen is the direct
+/// sums' (only max |w| sees the transform, to rounding). A whole line (the maximum along the rail, paper Figs 10-11) is one FFT of N
+/// points on its own grid xi_m = (m - N/2) 2pi/(N h), no interpolation either.
 
 #include <algorithm>
 #include <cmath>
@@ -77,6 +83,7 @@
 #include <unsupported/Eigen/FFT>
 
 #include "railvib/detail/complex_arithmetic.hpp"
+#include "railvib/detail/nonuniform_fft.hpp"
 #include "railvib/ground/winkler_foundation.hpp"
 #include "railvib/interrupt.hpp"
 #include "railvib/track/track_ground_coupling.hpp"
@@ -218,12 +225,12 @@ inline void double_range(const Integrand& F, Rule& r, const Features& features) 
   locate_features(r, features);
 }
 
-/// Adds sum_{j in [first, last)} F_j exp(i beta_j xi_i) to sums[i] for n points. In blocks of
-/// 256 samples, each block by Horner's rule in z = exp(i h xi) (one complex product per term;
-/// backward stable since |z| = 1) times the exact exp(i beta_s xi) of its first sample, so the
-/// rounding stays ~256 eps. Real arithmetic by hand: std::complex products may go through
-/// the NaN-recovering __muldc3.
-inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
+/// The direct sums of `add_sums`. In blocks of 256 samples, each block by Horner's rule in
+/// z = exp(i h xi) (one complex product per term; backward stable since |z| = 1) times the
+/// exact exp(i beta_s xi) of its first sample, so the rounding stays ~256 eps. Real arithmetic
+/// by hand: std::complex products may go through the NaN-recovering __muldc3. An interrupt
+/// check every 64 blocks (16384 samples at every point: ~10 ms at 1000 points).
+inline void direct_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
   constexpr std::size_t block = 256;
   std::vector<Real> acc_re(n), acc_im(n), z_re(n), z_im(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -231,6 +238,7 @@ inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const R
     z_im[i] = std::sin(r.step * xi[i]);
   }
   for (std::size_t s = first; s < last; s += block) {
+    if (((s - first) / block) % 64 == 63) check_interrupt();
     const std::size_t e = std::min(last, s + block);
     const Complex top = r.samples[e - 1];
     for (std::size_t i = 0; i < n; ++i) {
@@ -248,6 +256,31 @@ inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const R
     const Real b0 = r.beta(s);
     for (std::size_t i = 0; i < n; ++i) sums[i] += std::polar(1.0, b0 * xi[i]) * Complex(acc_re[i], acc_im[i]);
   }
+}
+
+/// The same sums by the type-2 non-uniform FFT (detail/nonuniform_fft.hpp). With
+/// beta_j = (o + h/2) + k h, k = j - N/2, the sum is exp(i (o + h/2) xi) P(h xi) for the
+/// trigonometric polynomial P(t) = sum_k F_{k+N/2} exp(i k t): one FFT of 2 (last - first)
+/// points and 32 lattice values per output. Its error is at most 4.1e-15 of sum |F_j| (the
+/// bound derived there; ~1e-16 measured), less than the direct sums' own rounding; both take
+/// t = h xi rounded, so both phases k t carry its ~eps |beta_j xi|.
+inline void nonuniform_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n,
+                            Complex* sums) {
+  std::vector<Real> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = r.step * xi[i];
+  std::vector<Complex> p(n);
+  const std::ptrdiff_t first_mode = static_cast<std::ptrdiff_t>(first) - static_cast<std::ptrdiff_t>(r.size / 2);
+  check_interrupt();
+  railvib::detail::NonuniformFft::evaluate(r.samples.data() + first, last - first, first_mode, t.data(), n, p.data());
+  const Real base = r.offset + 0.5 * r.step;
+  for (std::size_t i = 0; i < n; ++i) sums[i] += std::polar(1.0, base * xi[i]) * p[i];
+}
+
+/// Adds sum_{j in [first, last)} F_j exp(i beta_j xi_i) to sums[i] for n points, directly
+/// (few points) or through one FFT (many), whichever costs less.
+inline void add_sums(const Rule& r, std::size_t first, std::size_t last, const Real* xi, std::size_t n, Complex* sums) {
+  if (railvib::detail::NonuniformFft::pays(last - first, n)) nonuniform_sums(r, first, last, xi, n, sums);
+  else direct_sums(r, first, last, xi, n, sums);
 }
 
 /// The Euler-Maclaurin correction of the midpoint rule at the jump beta_c (a cell boundary):
@@ -961,8 +994,10 @@ class MovingLoad {
     // and points spread over the sorted |xi| (the largest included, where the aliases of the
     // coarse rule and so the estimate grow). While adapting, both rules are summed there
     // only; before the loop stops the fine rule is summed at every output (the values), the
-    // coarse rule again at the probes: for a 10-coach train (322 distances) that halves the
-    // sums, which then dominate the line.
+    // coarse rule again at the probes: for a 10-coach train (171 distances) that halves the
+    // direct sums. The probes are always summed directly (`add_sums` keeps the transform for
+    // hundreds of outputs), so the step error, and the grid it chooses, is the same whichever
+    // way the values at every output are summed.
     constexpr std::size_t probes = 24;
     std::vector<Real> subset;
     if (n + 1 > probes) {
