@@ -464,6 +464,15 @@ def test_two_level_rule_agrees_with_the_plain_rule_on_the_layered_ground():
     assert all(report["converged"])
     assert np.all(np.abs(values - plain) <= errors + plain_errors)
     assert np.array_equal(values[3], plain[3])
+    # the ground surface on the centreline by the same rules (the k_G table's; off it H is
+    # exact, and the 10-coach grids took 30 s), measured within 8 % of the estimates at 2, 10
+    # and 20 Hz, within 5 % 5 m out
+    engine = tg._moving(60.0)
+    args = dict(Omega=TWO_PI * np.array([2.0, 10.0]), speed=60.0, xi=x, y=0.0, tolerance=1e-4)
+    (values, errors, report), (plain, plain_errors, _) = (engine.ground_receptance(**args),
+                                                          engine.ground_receptance(**args, two_level=False))
+    assert np.all(report["outer_size"] > 0) and all(report["converged"])
+    assert np.all(np.abs(values - plain) <= errors + plain_errors)
 
 
 def test_a_coach_keeps_the_plain_rule():
