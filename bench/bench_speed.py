@@ -144,11 +144,15 @@ def main() -> None:
     for case, label in (("memory", "Mk 3, 60 m/s, table in memory [s]"), ("new_ground", "the same, new ground [s]")):
         values = [best[(n, case)]["seconds"] for n in names]
         row(label, values, "s", values[0] / values[-1] if len(names) > 1 else None)
-    for coaches in (10, 30):
+    for coaches in (1, 10, 30):
         if (names[-1], f"coaches{coaches}") not in best:
             continue
-        values = [best[(n, f"coaches{coaches}")]["seconds"] / best[(n, "coaches1")]["seconds"] for n in names]
-        row(f"{coaches} coaches / 1 coach", values, "x")
+        seconds = [best[(n, f"coaches{coaches}")]["seconds"] for n in names]
+        row(f"{coaches} coach{'es' if coaches > 1 else ''} [s]", seconds, "s",
+            seconds[0] / seconds[-1] if len(names) > 1 else None)
+        if coaches > 1:
+            values = [s / best[(n, "coaches1")]["seconds"] for s, n in zip(seconds, names)]
+            row(f"{coaches} coaches / 1 coach", values, "x")
     values = [best[(n, "compliance")]["rate"] / 1e6 for n in names]
     row("G(kappa, omega), Table 2 ground [M/s]", values, "M", values[-1] / values[0] if len(names) > 1 else None)
     for n in names:

@@ -20,8 +20,9 @@ share a stencil are one matrix product (BLAS).
 Solving C at every node instead costs a dense factorisation per node and table: for one Mk 3
 coach 0.21 s of a 0.73 s prediction (with the vehicles' receptances at every node), now
 0.04 s; ~20 us at 40 axles and ~245 us at 120 with LAPACK, with as much again to assemble C:
-a 10-coach prediction 3.9 s and a 30-coach one 35-49 s, now ~1.3 s and ~7 s
-(bench/bench_speed.py, one core, best of two).
+a 10-coach prediction 3.9 s and a 30-coach one 35-49 s, where with the inverses (and the
+rest of the prediction sped up since) they take ~1.1 s and ~5 s (bench/bench_speed.py, one
+core, best of three).
 
 Why the inverse can be interpolated. C(Omega) varies with Omega through the vehicles'
 receptances (damped modes), the contact springs (constant) and the rail receptances, which

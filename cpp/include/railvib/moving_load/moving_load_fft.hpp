@@ -975,17 +975,17 @@ class MovingLoad {
     return report;
   }
 
-  // What rule_at hands the fine rule and its tail to whenever it forms the values everywhere.
+  // What rule_at hands its fine rule and tail to whenever it forms the values everywhere.
   using FineRule = std::function<void(const detail::Rule&, const detail::TailFit&)>;
 
   // One rule (the plain one, or a part of the two-level one) at the points `at` (at[0] = 0:
   // the response under the load is in the scale), its values in wf; the targets relative to
-  // max(scale, scale_floor); `final` (if given) sees the fine rule each time the values are
+  // max(scale, scale_floor); `watch` (if given) sees the fine rule each time the values are
   // formed everywhere, the last time on the rule of the result.
   IntegrationReport rule_at(const Integrand& F, Real Omega, Real speed, const detail::Features& feat,
                             WavenumberGrid start, bool adapt, const IntegrationOptions& options,
                             const std::vector<Real>& at, std::vector<Complex>& wf, Real scale_floor,
-                            const FineRule& final = nullptr) const {
+                            const FineRule& watch = nullptr) const {
     const std::size_t n = at.size() - 1;
     wf.resize(n + 1);
     std::vector<Complex> wc(n + 1);
@@ -1010,7 +1010,7 @@ class MovingLoad {
     std::vector<Real> probe_range;
     auto measure = [&](detail::Rule& fine, detail::Rule& coarse, bool all) {
       detail::Measured m{0.0, 0.0, 0.0};
-      if (all && final) final(fine, detail::fit_tail(fine, feat));
+      if (all && watch) watch(fine, detail::fit_tail(fine, feat));
       if (subset.empty()) {  // few outputs: both rules at all of them
         detail::point_values(fine, detail::fit_tail(fine, feat), at.data(), n + 1, wf.data(), range.data());
         detail::point_values(coarse, detail::fit_tail(coarse, feat), at.data(), n + 1, wc.data(), unused.data());
