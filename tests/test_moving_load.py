@@ -439,15 +439,16 @@ def test_two_level_rule_at_a_trains_distances_against_the_closed_form(frequency,
     assert errors[0].max() <= 1e-6 * np.abs(exact).max()
 
 
-def test_two_level_rule_declines_a_wave_beyond_its_reach():
-    # At 150 Hz the soft bed's beam waves (2 % damping) run out past 200 m at ~0.3 of w(0), and
-    # part of them lies in the taper: the outer part's cut stays above its share of the
-    # tolerance at every reach, so the engine keeps the plain rule, bit for bit (outer_size 0).
+def test_two_level_rule_declines_where_its_outer_part_reaches_too_far():
+    # The same beam and distances at tolerance 1e-8: what the outer part leaves beyond its
+    # reach (the cut, read off its FFT line) must be below 2.5e-10 of max |w|, which it is not
+    # until the reach passes a quarter of the farthest distance (56 m). The engine then keeps
+    # the plain rule, bit for bit (outer_size 0), and converges.
     damping = 2 * 0.02 * math.sqrt(1e7 * MASS)
     tg = rv.TrackGround(rv.TrackStack([rv.Beam(EI, MASS, 0.0)], contact_width=1.0), rv.WinklerFoundation(1e7, damping))
     x = _train_distances(10)
-    (values, _, report), (plain, _, _) = _both_rules(tg, 150.0, 20.0, x, 1e-6)
-    assert report["outer_size"][0] == 0 and np.array_equal(values, plain)
+    (values, _, report), (plain, _, _) = _both_rules(tg, [30.0, 150.0], 20.0, x, 1e-8)
+    assert np.all(report["outer_size"] == 0) and all(report["converged"]) and np.array_equal(values, plain)
 
 
 def test_two_level_rule_agrees_with_the_plain_rule_on_the_layered_ground():

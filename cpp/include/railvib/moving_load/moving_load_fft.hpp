@@ -46,8 +46,8 @@
 /// distance), so the plain rule's samples grow with the train over the whole range, ~8-16
 /// beta_s. But what reaches far along the track lives at small |beta| (the waves the track and
 /// ground carry); beyond a few beta_s, K_R is the rail's bending and its transform is short-
-/// ranged. So F = tau F + (1 - tau) F, tau a smooth step (C-infinity) from 1 to 0 over a few
-/// beta_s: the inner part tau F on the fine step over its own short range only (no tail: it
+/// ranged. So F = tau F + (1 - tau) F, tau a smooth step (C-infinity) from 1 at 2 beta_s to 0
+/// at 4 beta_s: the inner part tau F on the fine step over its own short range only (no tail: it
 /// is zero beyond), the outer part (1 - tau) F on the step of a short reach over the whole
 /// range, added at the points within the reach. Each part is a rule of its own, adapted and
 /// estimated as above; what the outer part leaves beyond the reach (the cut) is measured on
@@ -716,13 +716,16 @@ struct Measured {
 /// all == false it may look at a representative subset of the outputs only (many points),
 /// and the loop measures with all == true before it stops, refining further if that says so.
 /// `denominator` (K with F = N/K) locates the poles the fine rule cannot resolve, looked for
-/// whenever the fine rule has new samples; both rules remove their aliases. The targets are
-/// relative to max(scale, scale_floor): a part of the two-level rule is held to the scale of
-/// the whole response, not to its own.
+/// whenever the fine rule has new samples; both rules remove their aliases. The targets:
+/// step error <= tolerance/2 and tail error <= range_tolerance/2 (0: the tolerance) times
+/// max(scale, scale_floor). A part of the two-level rule is held to the scale of the whole
+/// response, not to its own, and its outer part, which carries the whole tail, to shares of
+/// the tolerance that differ for the two errors.
 template <class Measure>
 IntegrationReport integrate(const Integrand& F, const Integrand& denominator, const Features& features,
                             WavenumberGrid start, bool adapt, const IntegrationOptions& options, Measure&& measure,
-                            Real scale_floor = 0.0) {
+                            Real scale_floor = 0.0, Real range_tolerance = 0.0) {
+  if (range_tolerance <= 0.0) range_tolerance = options.tolerance;
   Rule fine = make_rule(F, start.step, start.size, features);
   Rule coarse = make_rule(F, 2.0 * start.step, start.size / 2, features);
   std::vector<Pole> poles;
@@ -738,8 +741,8 @@ IntegrationReport integrate(const Integrand& F, const Integrand& denominator, co
     check_interrupt();  // each pass samples up to N new wavenumbers and sums them
     Measured m = measure(fine, coarse, all);
     const auto met = [&](const Measured& x) {
-      const Real target = 0.5 * options.tolerance * std::max(x.scale, scale_floor);
-      return x.range_error <= target && x.step_error <= target;
+      const Real scale = std::max(x.scale, scale_floor);
+      return x.range_error <= 0.5 * range_tolerance * scale && x.step_error <= 0.5 * options.tolerance * scale;
     };
     if (!all && (met(m) || !adapt || 2 * fine.size > options.max_size)) {
       all = true;  // about to stop: the values and the estimate on every output
@@ -750,8 +753,9 @@ IntegrationReport integrate(const Integrand& F, const Integrand& denominator, co
     report.scale = m.scale;
     report.step_error = m.step_error;
     report.range_error = m.range_error;
-    const Real target = 0.5 * options.tolerance * std::max(m.scale, scale_floor);
-    const bool range_ok = report.range_error <= target, step_ok = m.step_error <= target;
+    const Real scale = std::max(m.scale, scale_floor);
+    const bool range_ok = report.range_error <= 0.5 * range_tolerance * scale,
+               step_ok = m.step_error <= 0.5 * options.tolerance * scale;
     report.converged = range_ok && step_ok;
     if (!adapt || report.converged || 2 * fine.size > options.max_size) break;
     if (!range_ok) {
@@ -980,12 +984,13 @@ class MovingLoad {
 
   // One rule (the plain one, or a part of the two-level one) at the points `at` (at[0] = 0:
   // the response under the load is in the scale), its values in wf; the targets relative to
-  // max(scale, scale_floor); `watch` (if given) sees the fine rule each time the values are
-  // formed everywhere, the last time on the rule of the result.
+  // max(scale, scale_floor), the tail's to range_tolerance (0: the tolerance; `integrate`);
+  // `watch` (if given) sees the fine rule each time the values are formed everywhere, the
+  // last time on the rule of the result.
   IntegrationReport rule_at(const Integrand& F, Real Omega, Real speed, const detail::Features& feat,
                             WavenumberGrid start, bool adapt, const IntegrationOptions& options,
                             const std::vector<Real>& at, std::vector<Complex>& wf, Real scale_floor,
-                            const FineRule& watch = nullptr) const {
+                            const FineRule& watch = nullptr, Real range_tolerance = 0.0) const {
     const std::size_t n = at.size() - 1;
     wf.resize(n + 1);
     std::vector<Complex> wc(n + 1);
@@ -1041,29 +1046,33 @@ class MovingLoad {
       }
       return m;
     };
-    return detail::integrate(F, denominator(Omega, speed), feat, start, adapt, options, measure, scale_floor);
+    return detail::integrate(F, denominator(Omega, speed), feat, start, adapt, options, measure, scale_floor,
+                             range_tolerance);
   }
 
   // The two-level rule for points far apart (the file's header). True with w and report
   // filled, or false: the points are too close together for it to pay (the farthest within
-  // 8 first reaches), the jump at Omega/c lies too far out (then the inner part would reach
-  // half the plain rule's first range, 8 beta_s, and its outer part 4 times further for a
-  // clean tail: no saving), or the outer part still reaches past a quarter of the farthest
-  // point; the caller then uses the plain rule.
+  // 8 first reaches), the jump at Omega/c lies too far out (Omega/c > 1.67 beta_s: the inner
+  // part would reach past 5.3 beta_s, 2/3 of the plain rule's first range, and its outer
+  // part 4 times further for a clean tail: no saving), or the outer part still reaches past a
+  // quarter of the farthest point; the caller then uses the plain rule.
   //
-  // The taper runs from 2 beta_s to 3 beta_s (beta_s the characteristic wavenumber), or from
-  // Omega/c + beta_s if that is further out, and is then stretched to the power-of-two range
-  // the inner grid gets. Below it lie the waves that travel along the track, the reason for
-  // the fine step; beyond it K_R is dominated by the rail's bending and the outer part's
-  // transform is short-ranged. The jump at Omega/c stays inside the inner part: in the outer
-  // one its |xi|^-1 transform would carry the reach out to the farthest point. The first
-  // reach is 4 pi/beta_s (4 pi over the unstretched taper's width); the reach doubles while
-  // the cut is above 2.5 % of the tolerance.
+  // The taper runs from 2 beta_s (beta_s the characteristic wavenumber), or from Omega/c +
+  // beta_s if that is further out, to twice that. Below it lie the waves that travel along
+  // the track, the reason for the fine step; beyond it K_R is dominated by the rail's bending
+  // and the outer part's transform is short-ranged. The jump at Omega/c stays inside the
+  // inner part: in the outer one its |xi|^-1 transform would carry the reach out to the
+  // farthest point. (A taper half as wide reached further: at tolerance 1e-6 the 10-coach
+  // distances then kept the plain rule almost everywhere.) The first reach is 4 pi/beta_s;
+  // the reach doubles while the cut is above 2.5 % of the tolerance.
   //
-  // The budget, against the plain rule's tolerance/2 for each kind of error: the inner part
-  // at 0.8 x tolerance (0.4 each), the outer part at 0.1 x tolerance relative to the inner
-  // part's scale (0.05 each), and twice the measured cut (at most 0.05) added to the range
-  // error: at most tolerance/2 each in all.
+  // The budget, against the plain rule's tolerance/2 for each kind of error, all relative to
+  // the inner part's scale: the step error, the inner part's at 0.4 x tolerance and the outer
+  // part's at 0.05; the tail error, which the outer part alone has (the inner part is zero
+  // beyond its range), at 0.45, and twice the measured cut (at most 0.05) added to it. At
+  // most tolerance/2 each in all. (With the tail at 0.05 like the outer step, the outer range
+  // doubled past the plain rule's, to |beta| ~ 90 rad/m at 83 m/s and 38 Hz: frequencies
+  // beyond the k_G table's, exact and 20x slower.)
   bool two_level(const Integrand& F, Real Omega, Real speed, const detail::Features& feat, const std::vector<Real>& at,
                  Real distance, const IntegrationOptions& options, std::vector<Complex>& w,
                  IntegrationReport& report) const {
@@ -1072,11 +1081,14 @@ class MovingLoad {
     if (distance < 8.0 * first_reach) return false;
     const Real taper_start = std::max(2.0 * beta_s, feat.jump ? feat.beta_jump + beta_s : 0.0);
     if (1.5 * taper_start > 4.0 * beta_s) return false;
-    // the inner part: the plain rule's first step, its range a power of two of steps at or
-    // beyond the taper's end, and the taper stretched to that range (no sums over zeros)
+    // the inner part: the plain rule's first step, its range the taper's end rounded up to a
+    // multiple of 8 steps (its size a multiple of 16, as the halvings and the tail fit's
+    // octaves need; no FFT is taken of it), the taper ending there (no sums over zeros). A
+    // power of two, and the taper stretched to it, took the end up to 2x further out, and
+    // the outer part's range (4x the end, below) past the k_G table's frequencies at 83 m/s.
     const Real step = first_grid(Omega, speed, distance, 0.0).step;
-    const WavenumberGrid inner_grid{step, detail::power_of_two_at_least(2.0 * 1.5 * taper_start / step)};
-    const detail::Taper taper{inner_grid.range() * (2.0 / 3.0), inner_grid.range()};
+    const WavenumberGrid inner_grid{step, 16 * static_cast<std::size_t>(std::ceil(2.0 * 2.0 * taper_start / (16.0 * step)))};
+    const detail::Taper taper{taper_start, inner_grid.range()};
     detail::Features compact = feat;
     compact.compact = true;
     IntegrationOptions part = options;
@@ -1119,13 +1131,14 @@ class MovingLoad {
         }
       };
       // the outer part's first grid as first_grid's for points out to 2 x the reach, with
-      // the taper's start for beta_s; its range at least 4 x the taper's end, so that the
-      // tail fit's last two octaves are clear of the taper
+      // the taper's start for beta_s, over 2 x the taper's end at least; the adaptation
+      // doubles that where the tail fit's octave before the last (B/4 to B/2) is not yet
+      // clear of the taper
       const Real outer_step = pi / (2.0 * (2.0 * reach + 16.0 * pi / taper.start));
       const WavenumberGrid outer_grid{
           outer_step, detail::power_of_two_at_least(2.0 * std::max(8.0 * beta_s, 2.0 * taper.end) / outer_step)};
       const IntegrationReport outer = rule_at(detail::tapered(F, taper, false), Omega, speed, feat, outer_grid, true,
-                                              part, near, v, inner.scale, measure_cut);
+                                              part, near, v, inner.scale, measure_cut, 0.9 * options.tolerance);
       if (cut > 0.025 * options.tolerance * inner.scale) continue;
       w[0] += v[0];
       for (std::size_t k = 0; k < which.size(); ++k) w[which[k]] += v[k + 1];
