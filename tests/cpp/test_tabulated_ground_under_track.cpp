@@ -115,10 +115,12 @@ TEST(table_caller_stopped_mid_build_leaves_the_others_and_its_blocks_for_later) 
   const auto reference = one_thread(*reference_table, requests);
 
   // Caller 0 asks for every batch in one call: it claims every block and row, and its first
-  // check of the interrupt comes after that, among the rows' kappa-tables. The others start
-  // then and ask for the batches one by one, as above: all they need is claimed, they wait.
-  // Caller 0 is stopped at its 30th check (40-odd rows to build, each checking first: in the
-  // middle of its build) and must hand its claims back.
+  // check of the interrupt comes after that, among the rows' kappa-tables (40-odd rows, each
+  // checking first). It is stopped at its third check, two rows into its build, and must
+  // hand its claims back; the others start only then and ask for the batches one by one, as
+  // above: all they need was claimed, they wait for it or help. (With the others let in at
+  // caller 0's first check and the stop at its 30th, they helped with its rows, and under
+  // load took them all before caller 0 reached its stop: not stopped, the test failed.)
   const auto table = new_table(exact);
   Request everything;
   for (const Request& r : requests) {
@@ -136,9 +138,11 @@ TEST(table_caller_stopped_mid_build_leaves_the_others_and_its_blocks_for_later) 
       Interrupt interrupt(
           [&] {
             if (c != 0) return false;
-            claimed = true;
-            if (++checks < 30) return false;
-            published_at_stop = table->nodes_built();
+            if (++checks < 3) return false;
+            if (checks == 3) {  // the stop (later checks, while it unwinds, stay stopped)
+              published_at_stop = table->nodes_built();
+              claimed = true;
+            }
             return true;
           },
           std::chrono::nanoseconds(0));
