@@ -455,8 +455,9 @@ def test_two_level_rule_agrees_with_the_plain_rule_on_the_layered_ground():
     # The heavier track on the Table 2 ground (k_G table), 60 m/s, the 10-coach distances,
     # at the coupling's tolerance (1e-4): the two rules are independent discretisations, so
     # they must agree within the sum of their estimates, at every point (measured over
-    # 0.5-200 Hz at 25, 60 and 83 m/s, 10 and 30 coaches: within 18 % of it). Above ~30 Hz
-    # at 60 m/s Omega/c lies too far out for the taper and the plain rule is kept.
+    # 0.5-200 Hz at 25, 60 and 83 m/s, 10 and 30 coaches, and the other track presets: within
+    # 23 % of it). Above ~30 Hz at 60 m/s Omega/c lies too far out for the taper and the
+    # plain rule is kept.
     tg = rv.TrackGround(rv.presets.track("sheng2004_heavier"), rv.presets.ground("sheng2004"))
     x = _train_distances(10)
     frequencies = [2.0, 10.0, 20.0, 80.0]

@@ -53,9 +53,9 @@
 /// estimated as above; what the outer part leaves beyond the reach (the cut) is measured on
 /// its FFT line from the reach to twice it and doubles the reach until small (docs/model.md,
 /// section 7; MovingLoad::two_level). On the 171 and 531 distances of 10 and 30 Mk 3 coaches
-/// (Table 2 ground, heavier track, 25-83 m/s, 0.5-200 Hz) it is used wherever Omega/c is
+/// (Table 2 ground, the track presets, 25-83 m/s, 0.5-200 Hz) it is used wherever Omega/c is
 /// within ~1.7 beta_s, takes about half the plain rule's samples there, and agrees with it to
-/// within 18 % of the sum of their error estimates.
+/// within 23 % of the sum of their error estimates.
 ///
 /// Points or lines. At a handful of points (contact offsets, receivers) the sum is done
 /// directly, O(N) per point (Horner in exp(i h xi)), exact for the discretised integral, with
