@@ -1082,10 +1082,10 @@ class MovingLoad {
     const Real taper_start = std::max(2.0 * beta_s, feat.jump ? feat.beta_jump + beta_s : 0.0);
     if (1.5 * taper_start > 4.0 * beta_s) return false;
     // the inner part: the plain rule's first step, its range the taper's end rounded up to a
-    // multiple of 8 steps (its size a multiple of 16, as the halvings and the tail fit's
-    // octaves need; no FFT is taken of it), the taper ending there (no sums over zeros). A
-    // power of two, and the taper stretched to it, took the end up to 2x further out, and
-    // the outer part's range (4x the end, below) past the k_G table's frequencies at 83 m/s.
+    // multiple of 8 steps (its size a multiple of 16, so that the coarse rule's stays even;
+    // no FFT is taken of it), the taper ending there (no sums over zeros). A power of two,
+    // and the taper stretched to it, took the end up to 2x further out, and with it the
+    // outer part's range (up to 4x the end, below) past the k_G table's frequencies at 83 m/s.
     const Real step = first_grid(Omega, speed, distance, 0.0).step;
     const WavenumberGrid inner_grid{step, 16 * static_cast<std::size_t>(std::ceil(2.0 * 2.0 * taper_start / (16.0 * step)))};
     const detail::Taper taper{taper_start, inner_grid.range()};
