@@ -413,12 +413,16 @@ def _train_distances(coaches):
     return np.unique(a[:, None] - a[None, :])
 
 
-def _both_rules(tg, frequency, speed, x, tolerance):
-    """(values, errors, report) of the engine's automatic rule and of the plain rule alone."""
+def _both_rules(tg, frequency, speed, x, tolerance, y=None):
+    """(values, errors, report) of the engine's automatic rule and of the plain rule alone:
+    the rail receptance, or with ``y`` [m] the ground receptance at that offset."""
     engine = tg._moving(speed)
     args = dict(Omega=np.atleast_1d(TWO_PI * np.asarray(frequency, dtype=float)), speed=speed, xi=x,
                 tolerance=tolerance)
-    return engine.rail_receptance(**args), engine.rail_receptance(**args, two_level=False)
+    call = engine.rail_receptance
+    if y is not None:
+        call, args["y"] = engine.ground_receptance, y
+    return call(**args), call(**args, two_level=False)
 
 
 @pytest.mark.parametrize("frequency", [0.0, 30.0, 70.0])
@@ -469,10 +473,7 @@ def test_two_level_rule_agrees_with_the_plain_rule_on_the_layered_ground():
     # the ground surface on the centreline by the same rules (the k_G table's; off it H is
     # exact, and the 10-coach grids took 30 s), measured within 8 % of the estimates at 2, 10
     # and 20 Hz, within 5 % 5 m out
-    engine = tg._moving(60.0)
-    args = dict(Omega=TWO_PI * np.array([2.0, 10.0]), speed=60.0, xi=x, y=0.0, tolerance=1e-4)
-    (values, errors, report), (plain, plain_errors, _) = (engine.ground_receptance(**args),
-                                                          engine.ground_receptance(**args, two_level=False))
+    (values, errors, report), (plain, plain_errors, _) = _both_rules(tg, [2.0, 10.0], 60.0, x, 1e-4, y=0.0)
     assert np.all(report["outer_size"] > 0) and all(report["converged"])
     assert np.all(np.abs(values - plain) <= errors + plain_errors)
 
